@@ -244,7 +244,7 @@ def build(*, solve: bool = True, time_limit: float = DEFAULT_TIME_LIMIT, only: s
            "library_version": LIBRARY_VERSION, "tolerance": TOLERANCE,
            "solvers": _versions(), "instances": entries}
     if solve:
-        from mgc.io import write_text_atomic
+        from mgc.files import write_text_atomic
 
         write_text_atomic(library / "solutions.json", json.dumps(doc, indent=1, sort_keys=True) + "\n")
     return doc

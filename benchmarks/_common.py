@@ -43,7 +43,7 @@ def best_time(fn: Callable[[], Any], *, repeat: int = 5, budget: float = 10.0) -
 
 def write(name: str, payload: dict[str, Any], table: str) -> None:
     """Write ``<name>.json`` and ``<name>.md`` under benchmarks/results/."""
-    from mgc.io import write_text_atomic
+    from mgc.files import write_text_atomic
 
     RESULTS.mkdir(parents=True, exist_ok=True)
     payload = {"benchmark": name, "machine": machine(), **payload}

@@ -224,7 +224,7 @@ def table(summary: dict, rows: list[dict]) -> str:
 
 def main(quick: bool = False, from_json: bool = False) -> int:
     if from_json:  # rewrite the Markdown table from the recorded rows (no new measurement)
-        from mgc.io import write_text_atomic
+        from mgc.files import write_text_atomic
         from _common import RESULTS
 
         payload = json.loads((RESULTS / "methods.json").read_text())

@@ -32,6 +32,7 @@ _EXPORTS = {
     "methods": "mgc.solvers",
     "MGCError": "mgc.errors",
     "InvalidInstanceError": "mgc.errors",
+    "InvalidArgumentError": "mgc.errors",
     "FormatError": "mgc.errors",
     "ProblemTooLargeError": "mgc.errors",
     "SolverError": "mgc.errors",
@@ -44,7 +45,7 @@ __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
 
 
 if TYPE_CHECKING:  # pragma: no cover
-    from mgc.errors import (FormatError, InvalidInstanceError, MGCError,
+    from mgc.errors import (FormatError, InvalidArgumentError, InvalidInstanceError, MGCError,
                             ProblemTooLargeError, SolverError)
     from mgc.instance import Instance
     from mgc.io import dumps, load, loads, save

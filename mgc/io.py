@@ -29,18 +29,15 @@ robot and trajectory names are always written (defaults ``r{j}`` and ``x{x}``).
 
 from __future__ import annotations
 
-import gzip
 import json
 import math
 import os
-import tempfile
-import zlib
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from mgc.errors import FormatError, InvalidInstanceError
+from mgc.files import parse_document, read_document, write_text_atomic
 from mgc.instance import Instance, check_fits
 
 __all__ = [
@@ -52,8 +49,6 @@ __all__ = [
     "dumps",
     "to_document",
     "from_document",
-    "read_document",
-    "write_text_atomic",
 ]
 
 FORMAT = "mgc-instance"
@@ -62,90 +57,6 @@ VERSION = 1
 _TOP_KEYS = {"format", "version", "name", "n_targets", "targets", "robots", "meta"}
 _ROBOT_KEYS = {"name", "trajectories"}
 _TRAJ_KEYS = {"name", "covers"}
-
-
-# ---------------------------------------------------------------------- generic documents
-def read_document(path: str | os.PathLike[str], expected_format: str) -> tuple[dict, int]:
-    """Read a JSON document of ``expected_format``; return ``(document, version)``.
-
-    Raises :class:`FormatError` (one line, naming the file) for an empty, truncated,
-    non-JSON or non-UTF-8 file, gzip damage, or a wrong ``format``. The version is returned
-    unchecked; the caller refuses versions it does not know.
-    """
-    path = Path(path)
-    raw = path.read_bytes()  # FileNotFoundError / IsADirectoryError propagate as such
-    source = str(path)
-    if raw[:2] == b"\x1f\x8b":
-        try:
-            raw = gzip.decompress(raw)
-        except (OSError, EOFError, zlib.error) as exc:
-            raise FormatError("", source, f"damaged gzip data: {exc}", source=source) from None
-    if not raw.strip():
-        raise FormatError("", source, "the file is empty", source=source)
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise FormatError("", source, f"not UTF-8 text: {exc.reason} at byte {exc.start}",
-                          source=source) from None
-    return parse_document(text, expected_format, source=source)
-
-
-def parse_document(text: str, expected_format: str, *, source: str | None = None) -> tuple[dict, int]:
-    """Parse JSON text of ``expected_format``; return ``(document, version)``."""
-    label = source or "<text>"
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        last_line = text.rstrip().count("\n") + 1
-        truncated = exc.lineno >= last_line or exc.msg.startswith("Unterminated")
-        why = "not valid JSON (truncated?)" if truncated else "not valid JSON"
-        raise FormatError("", label, f"{why}: {exc.msg} at line {exc.lineno} column {exc.colno}",
-                          source=source) from None
-    except RecursionError:
-        raise FormatError("", label, "JSON nested too deeply", source=source) from None
-    if not isinstance(doc, dict):
-        raise FormatError("", type(doc).__name__, f"must hold a JSON object ({expected_format}), not a JSON {type(doc).__name__}",
-                          source=source)
-    fmt = doc.get("format")
-    if fmt != expected_format:
-        raise FormatError("format", fmt, f"expected {expected_format!r}", source=source)
-    version = doc.get("version")
-    if isinstance(version, bool) or not isinstance(version, int):
-        raise FormatError("version", version, "must be an integer", source=source)
-    return doc, version
-
-
-def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` to ``path`` atomically (gzip when the name ends in ``.gz``).
-
-    The data goes to a temporary file in the same folder, is flushed to disk, then renamed
-    over ``path``: readers see the old file or the new one, never a part.
-    """
-    path = Path(path)
-    data = text.encode("utf-8")
-    if path.name.endswith(".gz"):
-        data = gzip.compress(data, compresslevel=6, mtime=0)
-    folder = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600; give the usual file mode
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 # ---------------------------------------------------------------------- instances

@@ -19,7 +19,8 @@ the standard library at module level (heavy imports go inside ``run``), which ke
 Exit status: 0 on success; 1 when a command ran and its check failed (``mgc verify`` on a
 result that does not verify, ``mgc theorem1`` with user-given distances that break the proof);
 2 for bad input (an invalid file, a bad option, a missing file); 3 for an internal error (a
-bug: please report it); 130 when interrupted. Errors print one line on stderr, never a
+bug: please report it); 4 when a solver backend failed on valid input
+(:class:`mgc.errors.SolverError`); 130 when interrupted. Errors print one line on stderr, never a
 traceback (set ``MGC_DEBUG=1`` to see one).
 """
 
@@ -33,12 +34,13 @@ import sys
 from collections.abc import Sequence
 
 __all__ = ["main", "build_parser", "EXIT_OK", "EXIT_CHECK_FAILED", "EXIT_BAD_INPUT",
-           "EXIT_INTERNAL"]
+           "EXIT_INTERNAL", "EXIT_SOLVER_FAILED"]
 
 EXIT_OK = 0
 EXIT_CHECK_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERNAL = 3
+EXIT_SOLVER_FAILED = 4
 
 
 class _Parser(argparse.ArgumentParser):
@@ -80,13 +82,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``mgc`` console script; returns the exit status."""
-    from mgc.errors import MGCError
+    from mgc.errors import MGCError, SolverError
 
     parser = build_parser()
     args = parser.parse_args(argv)
     debug = bool(os.environ.get("MGC_DEBUG"))
     try:
         return int(args._run(args) or 0)
+    except SolverError as exc:
+        if debug:
+            raise
+        print(f"mgc {args.command}: solver failed: {exc}", file=sys.stderr)
+        return EXIT_SOLVER_FAILED
     except MGCError as exc:
         if debug:
             raise

@@ -273,6 +273,6 @@ def write_table(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike[str])
         table = pa.table({c: [r.get(c) for r in rows] for c in cols})
         pq.write_table(table, str(path))
         return
-    from mgc.io import write_text_atomic
+    from mgc.files import write_text_atomic
 
     write_text_atomic(path, table_text(rows))

@@ -1,0 +1,240 @@
+"""Figures in the house style: the one plotting module every command, study and notebook uses.
+
+The conventions (so that every figure mgc draws could go into a paper as it is):
+
+* **sizes** for a two-column paper: ``width="column"`` is 3.5 in, ``"page"`` 7.16 in (IEEE);
+  fonts 8-9 pt, so text stays legible at print size;
+* **axes** carry a label *with its unit* in parentheses (``"time (s)"``, ``"area (m$^2$)"``)
+  and, for dimensionless quantities, a word that says so (``"greedy / OPT"``); Greek
+  letters are written in mathtext (``r"$\\alpha$"``), never spelt out;
+* **colours** from the Okabe-Ito palette (distinguishable with colour-blindness, and in
+  grey-scale with the markers of :data:`MARKERS`);
+* **legends** never over data: :func:`legend` puts them where matplotlib finds the least
+  overlap or, with ``outside=True``, to the right of the axes;
+* **a title or a caption** on every figure (:func:`figure`'s ``title`` and ``caption``);
+* **files**: the format comes from the file name (``.png``, ``.pdf``, ``.svg``, ``.eps``,
+  ``.ps``; vector formats stay vector), ``dpi`` applies to raster output (default
+  :data:`DEFAULT_DPI`), writes are atomic (:func:`mgc.files.write_bytes_atomic`) and
+  deterministic (no time stamps in the metadata, fixed SVG ids), and an unknown extension is
+  an :class:`~mgc.errors.InvalidArgumentError` raised by :func:`check_path` *before* any work.
+
+Figures are :class:`matplotlib.figure.Figure` objects on the Agg canvas, made without
+``pyplot``: no display is needed, no global figure state leaks between calls, and a figure
+returned into a Jupyter notebook is shown inline.
+
+>>> import tempfile, pathlib
+>>> out = pathlib.Path(tempfile.mkdtemp()) / "demo.svg"
+>>> with figure(title="demo") as (fig, ax):
+...     _ = ax.plot([0, 1, 2], [0, 1, 4], label="$t^2$")
+...     axis_labels(ax, "time (s)", "distance (m)")
+...     _ = legend(ax)
+>>> save(fig, out).suffix
+'.svg'
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from mgc.errors import InvalidArgumentError
+from mgc.validation import check_positive
+
+__all__ = ["FORMATS", "DEFAULT_DPI", "WIDTHS", "PALETTE", "MARKERS", "RC", "check_path",
+           "figure_format", "figure", "save", "save_all", "legend", "axis_labels", "color",
+           "marker", "house_style"]
+
+#: File extension -> matplotlib format name.
+FORMATS: dict[str, str] = {".png": "png", ".pdf": "pdf", ".svg": "svg", ".eps": "eps",
+                           ".ps": "ps"}
+
+#: Resolution of raster output unless a ``dpi`` is given.
+DEFAULT_DPI = 200
+
+#: Figure widths in inches.
+WIDTHS: dict[str, float] = {"column": 3.5, "page": 7.16}
+
+#: Okabe-Ito colours (blue, vermillion, bluish green, reddish purple, orange, sky blue,
+#: yellow, black).
+PALETTE: tuple[str, ...] = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00",
+                            "#56B4E9", "#F0E442", "#000000")
+
+#: Markers paired with :data:`PALETTE`, so series stay apart in grey-scale.
+MARKERS: tuple[str, ...] = ("o", "s", "^", "D", "v", "P", "X", "*")
+
+#: The house rcParams (applied by :func:`house_style` and :func:`figure`).
+RC: dict[str, Any] = {
+    "font.size": 8.5,
+    "axes.titlesize": 9,
+    "axes.labelsize": 8.5,
+    "xtick.labelsize": 7.5,
+    "ytick.labelsize": 7.5,
+    "legend.fontsize": 7.5,
+    "legend.framealpha": 0.85,
+    "figure.titlesize": 9.5,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "grid.linewidth": 0.5,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "lines.linewidth": 1.3,
+    "lines.markersize": 4,
+    "errorbar.capsize": 2,
+    "savefig.bbox": "tight",
+    "savefig.pad_inches": 0.03,
+    "svg.hashsalt": "mgc",
+    "svg.fonttype": "path",
+    "pdf.fonttype": 42,
+    "ps.fonttype": 42,
+}
+
+# Metadata keys that would carry a time stamp or a version string, per format.
+_METADATA: dict[str, dict[str, Any]] = {
+    "png": {"Software": None},
+    "pdf": {"CreationDate": None, "Producer": None, "Creator": None},
+    "svg": {"Date": None, "Creator": None},
+    "eps": {"CreationDate": None, "Creator": None},
+    "ps": {"CreationDate": None, "Creator": None},
+}
+
+
+def figure_format(path: str | os.PathLike[str]) -> str:
+    """The format named by ``path``'s extension; an error naming the path otherwise."""
+    text = os.fspath(path)
+    if not isinstance(text, str) or not text.strip():
+        raise InvalidArgumentError("figure path", text, "must be a file name such as fig.png")
+    suffix = Path(text).suffix.lower()
+    if suffix not in FORMATS:
+        raise InvalidArgumentError(
+            "figure path", text,
+            f"the extension must be one of {', '.join(FORMATS)} (it chooses the format)")
+    return FORMATS[suffix]
+
+
+def check_path(path: str | os.PathLike[str], *, dpi: float | None = None) -> Path:
+    """Check a figure path (and ``dpi``) before any work: the format is known and the folder
+    exists. Returns the path."""
+    figure_format(path)
+    if dpi is not None:
+        check_positive("dpi", dpi)
+    p = Path(path)
+    folder = p.parent if str(p.parent) else Path(".")
+    if not folder.is_dir():
+        raise InvalidArgumentError("figure path", str(p), f"the folder {str(folder)!r} does not exist")
+    if p.exists() and not p.is_file():
+        raise InvalidArgumentError("figure path", str(p), "exists and is not a regular file")
+    return p
+
+
+def color(i: int) -> str:
+    """The i-th house colour (cycling)."""
+    return PALETTE[i % len(PALETTE)]
+
+
+def marker(i: int) -> str:
+    """The i-th house marker (cycling)."""
+    return MARKERS[i % len(MARKERS)]
+
+
+@contextmanager
+def house_style() -> Iterator[None]:
+    """Apply the house rcParams (and colour cycle) inside a ``with`` block."""
+    import matplotlib
+    from cycler import cycler
+
+    rc = dict(RC)
+    rc["axes.prop_cycle"] = cycler(color=list(PALETTE))
+    with matplotlib.rc_context(rc):
+        yield
+
+
+@contextmanager
+def figure(path: str | os.PathLike[str] | None = None, *, width: str | float = "column",
+           aspect: float = 0.72, height: float | None = None, nrows: int = 1, ncols: int = 1,
+           title: str | None = None, caption: str | None = None, dpi: float | None = None,
+           **subplots: Any) -> Iterator[tuple[Any, Any]]:
+    """A new figure in the house style: ``with figure(...) as (fig, axes): ...``.
+
+    ``width`` is ``"column"``, ``"page"`` or inches; the height is ``height`` inches, or
+    ``aspect`` times the width of one column of axes, per row. ``title`` becomes the figure's title, ``caption`` a
+    line of small text under it. With ``path`` the figure is saved (:func:`save`) when the
+    block ends without an error. ``subplots`` go to :meth:`Figure.subplots` (``sharex``,
+    ``squeeze``, ...). The house style applies to everything drawn inside the block.
+    """
+    from matplotlib.figure import Figure
+
+    if path is not None:
+        check_path(path, dpi=dpi)
+    w = WIDTHS.get(width) if isinstance(width, str) else check_positive("width", width)
+    if w is None:
+        raise InvalidArgumentError("width", width, f"must be inches or one of {', '.join(WIDTHS)}")
+    if height is None:
+        h = check_positive("aspect", aspect) * (w / max(1, ncols)) * max(1, nrows)
+    else:
+        h = check_positive("height", height)
+    with house_style():
+        fig = Figure(figsize=(w, h), layout="constrained")
+        axes = fig.subplots(nrows, ncols, **subplots)
+        if title:
+            fig.suptitle(title)
+        yield fig, axes
+        if caption:
+            fig.text(0.5, 0.0, caption, ha="center", va="top", fontsize=7, wrap=True,
+                     transform=fig.transFigure)
+        if path is not None:
+            save(fig, path, dpi=dpi)
+
+
+def save(fig: Any, path: str | os.PathLike[str], *, dpi: float | None = None) -> Path:
+    """Write ``fig`` to ``path`` in the format its extension names (atomically,
+    deterministically); returns the path. ``dpi`` applies to raster formats."""
+    from mgc.files import write_bytes_atomic
+
+    fmt = figure_format(path)
+    if dpi is not None:
+        check_positive("dpi", dpi)
+    buf = io.BytesIO()
+    with house_style():
+        fig.savefig(buf, format=fmt, dpi=dpi or DEFAULT_DPI, metadata=_METADATA.get(fmt))
+    write_bytes_atomic(path, buf.getvalue())
+    return Path(path)
+
+
+def save_all(fig: Any, stem: str | os.PathLike[str], formats: Sequence[str] = ("png", "svg"),
+             *, dpi: float | None = None) -> list[Path]:
+    """Save ``fig`` as ``stem.png``, ``stem.svg``, ... (one file per format); returns them."""
+    out = []
+    for fmt in formats:
+        suffix = "." + fmt.lstrip(".").lower()
+        if suffix not in FORMATS:
+            raise InvalidArgumentError("formats", fmt, f"must be among {', '.join(FORMATS)}")
+        out.append(save(fig, Path(f"{os.fspath(stem)}{suffix}"), dpi=dpi))
+    return out
+
+
+def legend(ax: Any, *, outside: bool = False, **kwargs: Any) -> Any:
+    """A legend that does not cover data: matplotlib's least-overlap placement, or to the
+    right of the axes with ``outside=True``. Returns the legend (None without labels)."""
+    handles, labels = ax.get_legend_handles_labels()
+    if not handles:
+        return None
+    if outside:
+        kwargs.setdefault("loc", "upper left")
+        kwargs.setdefault("bbox_to_anchor", (1.02, 1.0))
+        kwargs.setdefault("borderaxespad", 0.0)
+    else:
+        kwargs.setdefault("loc", "best")
+    return ax.legend(handles, labels, **kwargs)
+
+
+def axis_labels(ax: Any, x: str | None = None, y: str | None = None) -> None:
+    """Label the axes; by the house convention each label ends with its unit in parentheses
+    (or is a dimensionless ratio)."""
+    if x is not None:
+        ax.set_xlabel(x)
+    if y is not None:
+        ax.set_ylabel(y)

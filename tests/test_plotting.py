@@ -1,0 +1,64 @@
+"""mgc.plotting: formats from the file name, checks before work, deterministic files."""
+
+from __future__ import annotations
+
+import pytest
+
+from mgc import plotting
+from mgc.errors import InvalidArgumentError
+
+
+@pytest.mark.parametrize("name, magic", [("f.png", b"\x89PNG"), ("f.pdf", b"%PDF"),
+                                         ("f.svg", b"<?xml"), ("f.eps", b"%!PS")])
+def test_format_follows_the_extension(tmp_path, name, magic):
+    with plotting.figure(tmp_path / name, title="t", caption="c") as (fig, ax):
+        ax.plot([0, 1], [1, 2], label="a")
+        plotting.legend(ax)
+    assert (tmp_path / name).read_bytes().startswith(magic)
+
+
+@pytest.mark.parametrize("bad", ["m.xyz", "noext", ""])
+def test_unknown_extension_is_refused_before_any_work(tmp_path, bad):
+    with pytest.raises(InvalidArgumentError, match="figure path"):
+        with plotting.figure(tmp_path / bad if bad else bad):
+            raise AssertionError("the block must not run")
+
+
+def test_missing_folder_and_special_files_refused(tmp_path):
+    with pytest.raises(InvalidArgumentError, match="does not exist"):
+        plotting.check_path(tmp_path / "nope" / "f.png")
+    (tmp_path / "d.png").mkdir()
+    with pytest.raises(InvalidArgumentError, match="not a regular file"):
+        plotting.check_path(tmp_path / "d.png")
+    with pytest.raises(InvalidArgumentError, match="dpi"):
+        plotting.check_path(tmp_path / "f.png", dpi=0)
+
+
+def test_same_figure_same_bytes(tmp_path):
+    out = []
+    for i in range(2):
+        with plotting.figure(tmp_path / f"a{i}.svg", title="same") as (fig, ax):
+            ax.plot([0, 1, 2], [2, 0, 1], label="x")
+            plotting.legend(ax, outside=True)
+        out.append((tmp_path / f"a{i}.svg").read_bytes())
+    assert out[0] == out[1]
+
+
+def test_dpi_sets_raster_size(tmp_path):
+    sizes = []
+    for dpi in (50, 100):
+        with plotting.figure(tmp_path / f"d{dpi}.png", dpi=dpi, width=2.0, height=1.0) as (fig, ax):
+            ax.plot([0, 1], [0, 1])
+        data = (tmp_path / f"d{dpi}.png").read_bytes()
+        sizes.append(int.from_bytes(data[16:20], "big"))   # PNG IHDR width
+    assert sizes[1] > 1.8 * sizes[0]
+
+
+def test_save_all_and_no_labels_no_legend(tmp_path):
+    with plotting.figure() as (fig, ax):
+        ax.plot([0, 1], [0, 1])
+        assert plotting.legend(ax) is None
+    paths = plotting.save_all(fig, tmp_path / "both")
+    assert [p.suffix for p in paths] == [".png", ".svg"] and all(p.exists() for p in paths)
+    with pytest.raises(InvalidArgumentError, match="formats"):
+        plotting.save_all(fig, tmp_path / "x", formats=("gif",))
