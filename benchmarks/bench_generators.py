@@ -39,8 +39,6 @@ CASES = [
 
 
 def run(repeat: int, quick: bool) -> dict:
-    import numpy as np
-
     import mgc
     from mgc.generators import generate
 

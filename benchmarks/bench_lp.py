@@ -1,7 +1,7 @@
 """The LP relaxation: HiGHS dual simplex vs interior point, and what ``options="auto"`` picks.
 
 Neither algorithm wins everywhere on MGC LPs, so ``mgc.solve(method="lp")`` chooses by a
-structure statistic (:func:`mgc.solvers.exact.choose_lp_options`). This measures both on
+structure statistic (:func:`mgc.solvers.lp.choose_lp_options`). This measures both on
 library instances of each kind (each solve capped at ``LIMIT`` seconds) and reports whether
 ``auto`` picked the faster one. Usage: ``python benchmarks/bench_lp.py``.
 """
@@ -16,7 +16,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import write  # noqa: E402
 
 import mgc  # noqa: E402
-from mgc.solvers.exact import choose_lp_options  # noqa: E402
+from mgc.solvers.lp import choose_lp_options  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 LIMIT = 60.0

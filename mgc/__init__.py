@@ -30,6 +30,11 @@ _EXPORTS = {
     "Status": "mgc.result",
     "solve": "mgc.solvers",
     "methods": "mgc.solvers",
+    "method_info": "mgc.solvers",
+    "register_method": "mgc.solvers",
+    "unregister_method": "mgc.solvers",
+    "Method": "mgc.solvers",
+    "Guarantee": "mgc.solvers",
     "MGCError": "mgc.errors",
     "InvalidInstanceError": "mgc.errors",
     "InvalidArgumentError": "mgc.errors",
@@ -44,11 +49,12 @@ __all__ = ["__version__", *_EXPORTS]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
 
 
-if TYPE_CHECKING:  # pragma: no cover
-    from mgc.errors import (FormatError, InvalidArgumentError, InvalidInstanceError, MGCError,
-                            ProblemTooLargeError, SolverError)
-    from mgc.instance import Instance
-    from mgc.io import dumps, load, loads, save
-    from mgc.objective import coverage, dual_bound, evaluate, marginal_gains
-    from mgc.result import Result, Status
-    from mgc.solvers import methods, solve
+if TYPE_CHECKING:  # pragma: no cover - for type checkers: names re-exported lazily
+    from mgc.errors import (FormatError, InvalidArgumentError, InvalidInstanceError, MGCError,  # noqa: F401
+                            ProblemTooLargeError, SolverError)  # noqa: F401
+    from mgc.instance import Instance  # noqa: F401
+    from mgc.io import dumps, load, loads, save  # noqa: F401
+    from mgc.objective import coverage, dual_bound, evaluate, marginal_gains  # noqa: F401
+    from mgc.result import Result, Status  # noqa: F401
+    from mgc.solvers import (Guarantee, Method, method_info, methods, register_method, solve,  # noqa: F401
+                             unregister_method)  # noqa: F401

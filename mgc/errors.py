@@ -99,7 +99,8 @@ class InvalidArgumentError(_FieldError):
 
 
 class FormatError(InvalidInstanceError):
-    """A file that is not a readable ``mgc-instance`` (or ``mgc-result``) document."""
+    """A file that is not a readable mgc document (``mgc-instance``, ``mgc-result`` or an
+    instance library's ``mgc-solutions`` file)."""
 
 
 class ProblemTooLargeError(MGCError, ValueError):

@@ -36,7 +36,8 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc._csr import concat_ranges, row_of_entries
+from mgc.errors import InvalidArgumentError, InvalidInstanceError
 
 __all__ = ["Instance", "MAX_TARGETS", "memory_budget_bytes", "check_fits"]
 
@@ -58,7 +59,7 @@ def memory_budget_bytes() -> int:
         try:
             return int(env)
         except ValueError:
-            raise InvalidInstanceError("MGC_MAX_BYTES", env, "must be an integer") from None
+            raise InvalidArgumentError("MGC_MAX_BYTES", env, "must be an integer") from None
     try:
         return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") * 3 // 4)
     except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
@@ -259,7 +260,7 @@ class Instance:
             raise InvalidInstanceError("covers", (indices.shape, data.shape), f"need {nnz} entries")
         if nnz and not np.issubdtype(indices.dtype, np.integer):
             raise InvalidInstanceError("covers", indices.dtype, "target indices must be integers")
-        row = np.repeat(np.arange(n_candidates, dtype=_OFFSET), np.diff(indptr))
+        row = row_of_entries(indptr)
         robot = np.searchsorted(offsets, row, side="right") - 1
 
         def field_of(k: int) -> str:
@@ -498,6 +499,41 @@ class Instance:
         """``(n_candidates,)`` the robot owning each candidate (read-only)."""
         return _frozen(np.repeat(np.arange(self.n_robots), self.trajectory_counts))
 
+    @cached_property
+    def entry_candidate(self) -> np.ndarray:
+        """``(nnz,)`` the candidate (row) of every stored quality (read-only)."""
+        return _frozen(row_of_entries(self._indptr))
+
+    @cached_property
+    def entry_robot(self) -> np.ndarray:
+        """``(nnz,)`` the robot owning every stored quality (read-only)."""
+        return _frozen(self.robot_of[self.entry_candidate])
+
+    @cached_property
+    def target_robot_pairs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(targets, robots, counts)``: every (target, robot) pair in which some candidate of
+        the robot gives the target a positive quality, sorted by target then robot, with the
+        number of such candidates (read-only arrays)."""
+        k = self.n_robots
+        positive = self._data > 0
+        key = self._indices[positive].astype(np.int64) * k + self.entry_robot[positive]
+        pairs, counts = np.unique(key, return_counts=True)
+        return _frozen(pairs // k), _frozen(pairs % k), _frozen(counts)
+
+    @cached_property
+    def robots_per_target(self) -> np.ndarray:
+        """``(n_targets,)`` how many robots can give each target a positive quality."""
+        return _frozen(np.bincount(self.target_robot_pairs[0], minlength=self._n_targets))
+
+    @cached_property
+    def shared_targets(self) -> np.ndarray:
+        """``(n_targets,)`` bool: can two or more robots give the target a positive quality?
+
+        The formulations need variables only for these; a target seen by one robot is worth
+        that robot's quality, whatever the others do.
+        """
+        return _frozen(self.robots_per_target >= 2)
+
     def candidate(self, robot: int, trajectory: int) -> int:
         """The candidate (row) index of trajectory ``trajectory`` of robot ``robot``."""
         m = self.n_trajectories(robot)
@@ -562,25 +598,25 @@ class Instance:
     def check_assignment(self, assignment: Any, *, field: str = "assignment") -> np.ndarray:
         """Validate an assignment (one trajectory index per robot); return it as an int array.
 
-        Raises :class:`InvalidInstanceError` naming the robot and value when an entry is not an
+        Raises :class:`InvalidArgumentError` naming the robot and value when an entry is not an
         integer in ``[0, m_j)`` or the length is not the number of robots.
         """
         try:
             arr = np.asarray(assignment)
         except (TypeError, ValueError):
-            raise InvalidInstanceError(field, assignment, "must be a list of integers") from None
+            raise InvalidArgumentError(field, assignment, "must be a list of integers") from None
         if arr.ndim != 1 or arr.size != self.n_robots:
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 field, assignment, f"must list one trajectory for each of the {self.n_robots} robots"
             )
         if arr.size and not np.issubdtype(arr.dtype, np.integer):
             if arr.dtype == bool or not np.all(np.equal(np.mod(arr, 1), 0)):
-                raise InvalidInstanceError(field, assignment, "entries must be integers")
+                raise InvalidArgumentError(field, assignment, "entries must be integers")
             arr = arr.astype(np.int64)
         bad = (arr < 0) | (arr >= self.trajectory_counts)
         if bad.any():
             j = int(np.flatnonzero(bad)[0])
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 f"{field}[{j}]", int(arr[j]),
                 f"robot {j} has trajectories 0..{self.n_trajectories(j) - 1}",
             )
@@ -600,15 +636,13 @@ class Instance:
         """
         keep = np.asarray(keep, dtype=bool)
         if keep.shape != (self.n_candidates,):
-            raise InvalidInstanceError("keep", keep.shape, f"must have shape ({self.n_candidates},)")
+            raise InvalidArgumentError("keep", keep.shape, f"must have shape ({self.n_candidates},)")
         counts = np.add.reduceat(keep.astype(np.int64), self._offsets[:-1])
         if np.any(counts == 0):
             j = int(np.flatnonzero(counts == 0)[0])
-            raise InvalidInstanceError(f"keep[robot {j}]", False, "every robot must keep a trajectory")
+            raise InvalidArgumentError(f"keep[robot {j}]", False, "every robot must keep a trajectory")
         rows = np.flatnonzero(keep)
         lengths = self._indptr[rows + 1] - self._indptr[rows]
-        from mgc.objective import concat_ranges
-
         pos = concat_ranges(self._indptr[rows], lengths)
         indptr = np.zeros(rows.size + 1, dtype=_OFFSET)
         np.cumsum(lengths, out=indptr[1:])

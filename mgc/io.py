@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import FormatError, InvalidInstanceError
+from mgc.errors import FormatError, InvalidArgumentError, InvalidInstanceError
 from mgc.files import parse_document, read_document, write_text_atomic
 from mgc.instance import Instance, check_fits
 
@@ -253,6 +253,6 @@ def load(path: str | os.PathLike[str]) -> Instance:
 def save(instance: Instance, path: str | os.PathLike[str]) -> None:
     """Write ``instance`` to ``path`` atomically; gzip-compressed if the name ends in ``.gz``."""
     if not isinstance(instance, Instance):
-        raise TypeError(f"save() needs an Instance, got {type(instance).__name__}")
+        raise InvalidArgumentError("instance", type(instance).__name__, "must be an mgc.Instance")
     write_text_atomic(path, dumps(instance))
 

@@ -33,7 +33,8 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc._csr import row_positions
+from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 
 __all__ = [
@@ -41,7 +42,6 @@ __all__ = [
     "coverage",
     "coverage_of_candidates",
     "row_entries",
-    "concat_ranges",
     "value_of_coverage",
     "marginal_gains",
     "robot_best_gains",
@@ -49,21 +49,9 @@ __all__ = [
 ]
 
 
-def concat_ranges(lo: np.ndarray, lengths: np.ndarray) -> np.ndarray:
-    """``concatenate([arange(l, l + n) for l, n in zip(lo, lengths)])``, vectorised."""
-    lengths = np.asarray(lengths, dtype=np.int64)
-    total = int(lengths.sum())
-    if total == 0:
-        return np.zeros(0, dtype=np.int64)
-    starts = np.repeat(np.asarray(lo, dtype=np.int64) - (np.cumsum(lengths) - lengths), lengths)
-    return starts + np.arange(total)
-
-
 def row_entries(instance: Instance, candidates: Any) -> np.ndarray:
     """Positions in ``instance.data`` / ``instance.indices`` of the rows ``candidates``."""
-    rows = np.asarray(candidates, dtype=np.int64).ravel()
-    lo = instance.indptr[rows]
-    return concat_ranges(lo, instance.indptr[rows + 1] - lo)
+    return row_positions(instance.indptr, candidates)
 
 
 def coverage_of_candidates(instance: Instance, candidates: Any) -> np.ndarray:
@@ -88,7 +76,7 @@ def evaluate(instance: Instance, assignment: Any) -> float:
     """The objective f(sigma) = sum_i max_j q_i(R_j(sigma(j))) of a full assignment.
 
     ``assignment[j]`` is the trajectory index (from 0) chosen for robot j. An invalid
-    assignment raises :class:`mgc.errors.InvalidInstanceError` naming the robot.
+    assignment raises :class:`mgc.errors.InvalidArgumentError` naming the robot.
 
     >>> import mgc
     >>> inst = mgc.Instance.from_covers([[{0: 1.5}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
@@ -106,7 +94,7 @@ def marginal_gains(instance: Instance, cov: np.ndarray, candidates: Any = None) 
     """
     cov = np.asarray(cov, dtype=np.float64)
     if cov.shape != (instance.n_targets,):
-        raise InvalidInstanceError("cov", cov.shape, f"must have shape ({instance.n_targets},)")
+        raise InvalidArgumentError("cov", cov.shape, f"must have shape ({instance.n_targets},)")
     indptr, indices, data = instance.indptr, instance.indices, instance.data
     if candidates is None:
         excess = np.maximum(data - cov[indices], 0.0)
@@ -142,10 +130,10 @@ def dual_bound(instance: Instance, w: Any) -> float:
     """
     w = np.asarray(w, dtype=np.float64)
     if w.shape != (instance.n_targets,):
-        raise InvalidInstanceError("w", w.shape, f"must have shape ({instance.n_targets},)")
+        raise InvalidArgumentError("w", w.shape, f"must have shape ({instance.n_targets},)")
     bad = ~np.isfinite(w) | (w < 0)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise InvalidInstanceError(f"w[{i}]", float(w[i]), "dual values must be finite and >= 0")
+        raise InvalidArgumentError(f"w[{i}]", float(w[i]), "dual values must be finite and >= 0")
     gains = marginal_gains(instance, w)
     return float(w.sum() + robot_best_gains(instance, gains).sum())

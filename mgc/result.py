@@ -5,23 +5,34 @@ a lower bound on the optimum) and a proven upper bound on the optimum (``bound``
 spirit of OR-Tools MathOpt's ``SolveResult``: the termination (``status``), the limit that
 was hit if any (``limit``), the backend's own words (``message``), timings and statistics.
 
-Statuses (:class:`Status`):
+Statuses (:class:`Status`) say what is *proven*, whatever method ran; ``limit`` says, with any
+status, which limit (``"time"``, ``"passes"``, ``"nodes"``, ...) cut the method's work short
+(None: it ran to completion). The rules (:func:`settle_status` applies them in
+:func:`mgc.solve`; the registry's contract test checks every method against them):
 
 ``optimal``
-    proven optimal: ``bound - objective <= 1e-9 * max(1, |objective|)``, by any method (a
-    heuristic whose own certified bound meets its objective is reported optimal too).
+    proven optimal: a bound with ``bound - objective <= 1e-9 * max(1, |objective|)``
+    (:data:`OPTIMALITY_TOLERANCE`), by any method -- a heuristic whose own certified bound
+    meets its objective is reported optimal too.
 ``feasible``
-    a limit (time, node, ...) stopped an exact method; ``objective`` is the incumbent and
-    ``bound`` the best proven bound, ``limit`` says which limit.
+    only for an *exact* method stopped by a limit before it proved optimality: ``objective``
+    is the incumbent, ``bound`` the best proven bound, and ``limit`` is never None.
 ``approximate``
-    a heuristic with a guarantee (greedy: ``objective >= OPT / 2``); ``bound`` is a proven
-    upper bound where the method has one.
+    an assignment that is not proven optimal and did not come from an exact method stopped
+    at a limit: a heuristic's answer (``bound`` a proven upper bound where the method has
+    one), also when a limit cut the heuristic short (``limit`` says which: ``lp-round`` and
+    ``best`` whose LP ran out of time, a local search at its pass cap) -- and an exact
+    method's answer when its backend finished but the gap it proved stays above the
+    tolerance (a numerical disagreement, said in ``message``; there is no "gap" limit).
 ``relaxation``
     only a bound: the LP relaxation's optimum (``objective`` and ``assignment`` are None).
 ``no_solution``
-    a limit was hit before any assignment was found.
+    a limit was hit before any assignment (or bound) was found; ``limit`` says which.
 ``error``
-    the backend failed; ``message`` says how.
+    the backend failed (:class:`mgc.errors.SolverError`) inside a study job
+    (:func:`mgc.studies.tasks.solve`): the stored record keeps the method and the failure in
+    ``message``, so one broken solve is a row of the study, not a lost run. A direct call of
+    :func:`mgc.solve` raises the SolverError instead.
 
 Result files use the ``mgc-result`` JSON format, version 1 (:meth:`Result.to_dict`,
 :func:`save_result`, :func:`load_result`).
@@ -42,7 +53,8 @@ import numpy as np
 from mgc.errors import FormatError
 
 __all__ = ["Status", "Result", "OPTIMALITY_TOLERANCE", "RESULT_FORMAT", "RESULT_VERSION",
-           "save_result", "load_result", "relative_gap"]
+           "HAS_ASSIGNMENT", "save_result", "load_result", "relative_gap", "settle_status",
+           "status_problems"]
 
 #: Relative gap under which a result counts as proven optimal.
 OPTIMALITY_TOLERANCE = 1e-9
@@ -67,6 +79,47 @@ class Status(str, enum.Enum):
 
 #: Statuses that carry an assignment.
 HAS_ASSIGNMENT = frozenset({Status.OPTIMAL, Status.FEASIBLE, Status.APPROXIMATE})
+
+
+def settle_status(result: "Result", kind: str) -> "Result":
+    """``result`` with the status the rules of the module docstring give it.
+
+    A result whose bound meets its objective is ``optimal`` (the message says so when the
+    method itself reported less); ``feasible`` from a method that is not exact becomes
+    ``approximate`` (its ``limit`` stays). ``kind`` is the method's registry kind.
+    """
+    changes: dict[str, Any] = {}
+    if result.status in (Status.APPROXIMATE, Status.FEASIBLE) and result.gap is not None \
+            and result.gap <= OPTIMALITY_TOLERANCE:
+        changes["status"] = Status.OPTIMAL
+        changes["message"] = result.message + "; proven optimal by its own bound"
+    elif result.status is Status.FEASIBLE and kind != "exact":
+        changes["status"] = Status.APPROXIMATE
+    return result.replace(**changes) if changes else result
+
+
+def status_problems(result: "Result", kind: str) -> list[str]:
+    """How ``result`` breaks the status rules for a method of ``kind`` (empty: it keeps them)."""
+    out = []
+    s, gap = result.status, result.gap
+    if s is Status.OPTIMAL and (gap is None or gap > OPTIMALITY_TOLERANCE):
+        out.append(f"optimal without a bound within the tolerance (gap {gap})")
+    if s is Status.FEASIBLE and (kind != "exact" or result.limit is None):
+        out.append(f"feasible from a {kind} method with limit {result.limit!r}")
+    if s in HAS_ASSIGNMENT and (result.assignment is None or result.objective is None):
+        out.append(f"{s.value} without an assignment and objective")
+    if s is Status.APPROXIMATE and gap is not None and gap <= OPTIMALITY_TOLERANCE:
+        out.append("approximate although its bound proves it optimal")
+    if s is Status.RELAXATION and (result.bound is None or result.assignment is not None
+                                   or result.objective is not None):
+        out.append("relaxation must carry a bound and no assignment")
+    if s is Status.NO_SOLUTION and result.limit is None:
+        out.append("no_solution without the limit that caused it")
+    if kind == "relaxation" and s not in (Status.RELAXATION, Status.NO_SOLUTION, Status.ERROR):
+        out.append(f"a relaxation reported {s.value}")
+    if result.limit == "gap":
+        out.append("'gap' is not a limit")
+    return out
 
 
 def relative_gap(objective: float | None, bound: float | None) -> float | None:
@@ -114,7 +167,8 @@ class Result:
     message : str
         A human summary; the backend's raw status words where there is a backend.
     limit : str or None
-        The limit that stopped the method (``"time"``, ``"nodes"``, ...), if any.
+        The limit that cut the method's work short (``"time"``, ``"passes"``, ...), if any,
+        whatever the status (see the module docstring).
     stats : dict
         Method-specific numbers (iterations, nodes, build/solve seconds, the LP's fractional
         solution, ...). Always JSON-serialisable after :meth:`to_dict`.

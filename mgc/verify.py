@@ -55,7 +55,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
+from mgc.validation import check_float
 from mgc.instance import Instance
 from mgc.result import HAS_ASSIGNMENT, OPTIMALITY_TOLERANCE, Result, Status, relative_gap
 
@@ -162,12 +163,10 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
         Count a check that could not be carried out as a failure.
     """
     if not isinstance(instance, Instance):
-        raise InvalidInstanceError("instance", type(instance).__name__, "must be an mgc.Instance")
+        raise InvalidArgumentError("instance", type(instance).__name__, "must be an mgc.Instance")
     if not isinstance(result, Result):
-        raise InvalidInstanceError("result", type(result).__name__, "must be an mgc.Result")
-    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol) \
-            or tol < 0:
-        raise InvalidInstanceError("tol", tol, "must be a finite number >= 0")
+        raise InvalidArgumentError("result", type(result).__name__, "must be an mgc.Result")
+    tol = check_float("tol", tol, minimum=0.0)
     from mgc.objective import dual_bound, evaluate
 
     checks: list[Check] = []
@@ -195,7 +194,7 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
     if result.assignment is not None:
         try:
             assignment = instance.check_assignment(list(result.assignment))
-        except InvalidInstanceError as exc:
+        except InvalidArgumentError as exc:
             checks.append(Check("feasible", False, str(exc)))
         else:
             checks.append(Check("feasible", True,
@@ -218,7 +217,7 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
     if result.certificate is not None:
         try:
             b_w = dual_bound(instance, result.certificate)
-        except InvalidInstanceError as exc:
+        except InvalidArgumentError as exc:
             checks.append(Check("certificate", False, f"invalid dual vector: {exc}"))
         else:
             proven.append((b_w, "the result's certificate B(w)"))
@@ -255,7 +254,7 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
                 proven.append((g.bound, f"greedy recomputed ({g.stats.get('bound_from', '')})"))
             hit = justified()
         if hit is None and lp:
-            from mgc.solvers.exact import lp as solve_lp
+            from mgc.solvers.lp import lp as solve_lp
 
             relax = solve_lp(instance)
             if relax.certificate is not None:

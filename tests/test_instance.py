@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import mgc
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError, InvalidInstanceError
 
 
 def small() -> mgc.Instance:
@@ -122,11 +122,11 @@ def test_assignment_checks():
     inst = small()
     assert inst.check_assignment([1, 0]).tolist() == [1, 0]
     assert inst.candidates_of([1, 0]).tolist() == [1, 2]
-    with pytest.raises(InvalidInstanceError, match=r"assignment\[1\]"):
+    with pytest.raises(InvalidArgumentError, match=r"assignment\[1\]"):
         inst.check_assignment([0, 1])
-    with pytest.raises(InvalidInstanceError, match="one trajectory for each"):
+    with pytest.raises(InvalidArgumentError, match="one trajectory for each"):
         inst.check_assignment([0])
-    with pytest.raises(InvalidInstanceError, match="integers"):
+    with pytest.raises(InvalidArgumentError, match="integers"):
         inst.check_assignment([0.5, 0])
 
 
@@ -146,7 +146,7 @@ def test_restrict_keeps_robots_and_maps_back():
     assert [k.tolist() for k in kept] == [[1, 2], [0]]
     assert sub.trajectory(0, 1)[1].tolist() == [3.0]
     assert mgc.evaluate(sub, [1, 0]) == mgc.evaluate(inst, [kept[0][1], kept[1][0]])
-    with pytest.raises(InvalidInstanceError, match="keep a trajectory"):
+    with pytest.raises(InvalidArgumentError, match="keep a trajectory"):
         inst.restrict([True, True, True, False, False])
-    with pytest.raises(InvalidInstanceError, match="shape"):
+    with pytest.raises(InvalidArgumentError, match="shape"):
         inst.restrict([True])

@@ -23,7 +23,7 @@ def test_evaluate_by_hand():
 
 def test_evaluate_rejects_bad_assignment():
     inst = mgc.Instance.from_covers([[{0: 1.0}]], n_targets=1)
-    with pytest.raises(mgc.InvalidInstanceError):
+    with pytest.raises(mgc.InvalidArgumentError):
         mgc.evaluate(inst, [1])
 
 
@@ -59,7 +59,7 @@ def test_dual_bound_is_an_upper_bound_for_every_w(data):
 
 def test_dual_bound_rejects_negative_w():
     inst = mgc.Instance.from_covers([[{0: 1.0}]], n_targets=1)
-    with pytest.raises(mgc.InvalidInstanceError, match=r"w\[0\]"):
+    with pytest.raises(mgc.InvalidArgumentError, match=r"w\[0\]"):
         mgc.dual_bound(inst, [-1.0])
-    with pytest.raises(mgc.InvalidInstanceError):
+    with pytest.raises(mgc.InvalidArgumentError):
         mgc.dual_bound(inst, [0.0, 1.0])

@@ -147,11 +147,11 @@ def test_relaxation(inst):
 
 
 def test_bad_arguments(inst, honest):
-    with pytest.raises(mgc.InvalidInstanceError):
+    with pytest.raises(mgc.InvalidArgumentError, match="instance"):
         verify("not an instance", honest)
-    with pytest.raises(mgc.InvalidInstanceError):
+    with pytest.raises(mgc.InvalidArgumentError, match="result"):
         verify(inst, {"objective": 1})
-    with pytest.raises(mgc.InvalidInstanceError):
+    with pytest.raises(mgc.InvalidArgumentError, match="tol"):
         verify(inst, honest, tol=-1)
 
 

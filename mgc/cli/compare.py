@@ -39,14 +39,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def _method_options(pairs: list[str]) -> dict:
     import json
 
-    from mgc.errors import InvalidInstanceError
+    from mgc.errors import InvalidArgumentError
 
     out: dict = {}
     for pair in pairs:
         method, sep, rest = pair.partition(":")
         key, sep2, value = rest.partition("=")
         if not sep or not sep2 or not method or not key:
-            raise InvalidInstanceError("--option", pair, "must be METHOD:KEY=VALUE")
+            raise InvalidArgumentError("--option", pair, "must be METHOD:KEY=VALUE")
         try:
             parsed = json.loads(value)
         except json.JSONDecodeError:

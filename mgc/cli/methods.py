@@ -1,27 +1,55 @@
-"""``mgc methods``: list the registered solve methods."""
+"""``mgc methods [--json | --markdown]``: the registered solve methods, from their records."""
 
 from __future__ import annotations
 
 import argparse
 
 NAME = "methods"
-HELP = "list the methods `mgc solve --method` accepts"
+HELP = "list the methods `mgc solve --method` accepts, with their guarantees and options"
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--json", action="store_true", help="print a JSON list")
+    out = parser.add_mutually_exclusive_group()
+    out.add_argument("--json", action="store_true", help="print a JSON list of the records")
+    out.add_argument("--markdown", action="store_true",
+                     help="print the Markdown table (the README's Methods table)")
+
+
+def _json(value: object) -> str:
+    import json
+
+    try:
+        return json.dumps(value)
+    except (TypeError, ValueError):
+        return repr(value)
 
 
 def run(args: argparse.Namespace) -> int:
     import json
+    import textwrap
 
     from mgc.solvers import method_info, methods
+    from mgc.solvers.registry import methods_table
 
-    infos = [method_info(m) for m in methods()]
+    if args.markdown:
+        print(methods_table())
+        return 0
+    records = [method_info(m) for m in methods()]
     if args.json:
-        print(json.dumps([{"name": i.name, "kind": i.kind, "summary": i.summary} for i in infos]))
-    else:
-        width = max(len(i.name) for i in infos)
-        for i in infos:
-            print(f"{i.name:<{width}}  {i.kind:<10}  {i.summary}")
+        print(json.dumps([r.describe() for r in records]))
+        return 0
+    for r in records:
+        limit = "takes a time limit" if r.takes_time_limit else "no time limit"
+        print(f"{r.name}  ({r.kind}, {limit}, version {r.version})")
+        for line in textwrap.wrap(r.summary, 88, initial_indent="    ", subsequent_indent="    "):
+            print(line)
+        for line in textwrap.wrap(f"guarantee: {r.guarantee.statement} [ratio {r.guarantee.formula}]",
+                                  88, initial_indent="    ", subsequent_indent="      "):
+            print(line)
+        for o in r.options:
+            text = f"--option {o.name}=... ({o.type}, default {_json(o.default)})"
+            if o.description:
+                text += f": {o.description}"
+            for line in textwrap.wrap(text, 88, initial_indent="    ", subsequent_indent="      "):
+                print(line)
     return 0

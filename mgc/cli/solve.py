@@ -10,13 +10,13 @@ HELP = "solve an instance file with one method and print the result"
 
 
 def _options(pairs: list[str]) -> dict:
-    from mgc.errors import InvalidInstanceError
+    from mgc.errors import InvalidArgumentError
 
     out = {}
     for pair in pairs:
         key, sep, value = pair.partition("=")
         if not sep or not key:
-            raise InvalidInstanceError("--option", pair, "must be KEY=VALUE")
+            raise InvalidArgumentError("--option", pair, "must be KEY=VALUE")
         try:
             out[key.replace("-", "_")] = json.loads(value)
         except json.JSONDecodeError:

@@ -37,12 +37,12 @@ def run(args: argparse.Namespace) -> int:
     import json
 
     import mgc
-    from mgc.errors import InvalidInstanceError
+    from mgc.errors import InvalidArgumentError
     from mgc.result import load_result
     from mgc.verify import DEFAULT_ENUMERATE_LIMIT, DEFAULT_TOLERANCE, verify
 
     if args.enumerate is not None and args.enumerate < 0:
-        raise InvalidInstanceError("--enumerate", args.enumerate, "must be >= 0")
+        raise InvalidArgumentError("--enumerate", args.enumerate, "must be >= 0")
     result = load_result(args.result)
     instance = mgc.load(args.instance)
     report = verify(instance, result,

@@ -48,9 +48,9 @@ __all__ = list(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
 
 
-if TYPE_CHECKING:  # pragma: no cover
-    from mgc.generators.adversarial import (disjoint_copies, lp_gap, shuffled, unweighted_trap,
-                                            weighted_trap)
-    from mgc.generators.geometry import Scene, cover, geometric, scene
-    from mgc.generators.random import random_instance
-    from mgc.generators.registry import KINDS, generate, get_kind, kinds
+if TYPE_CHECKING:  # pragma: no cover - for type checkers: names re-exported lazily
+    from mgc.generators.adversarial import (disjoint_copies, lp_gap, shuffled, unweighted_trap,  # noqa: F401
+                                            weighted_trap)  # noqa: F401
+    from mgc.generators.geometry import Scene, cover, geometric, scene  # noqa: F401
+    from mgc.generators.random import random_instance  # noqa: F401
+    from mgc.generators.registry import KINDS, generate, get_kind, kinds  # noqa: F401

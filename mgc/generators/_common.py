@@ -1,4 +1,7 @@
-"""Shared plumbing of the generators: seeds, parameter checks, CSR assembly and ``meta``.
+"""Shared plumbing of the generators: seeds, CSR assembly and ``meta``.
+
+Parameters are checked with :mod:`mgc.validation`, so a bad one raises
+:class:`~mgc.errors.InvalidArgumentError` naming it and its value.
 
 Every generator takes ``rng``: an integer seed, a :class:`numpy.random.Generator` or None.
 With a seed, the instance is a pure function of (generator, parameters, seed): the same call
@@ -11,20 +14,15 @@ None a fresh seed is drawn from the operating system's entropy and recorded (nev
 
 from __future__ import annotations
 
-import math
 import numbers
 from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 
 __all__ = [
     "resolve_rng",
-    "check_int",
-    "check_float",
-    "check_probability",
-    "check_choice",
     "generator_meta",
     "csr_from_rows",
     "round_qualities",
@@ -42,61 +40,11 @@ def resolve_rng(rng: Any) -> tuple[np.random.Generator, int | None]:
         seed = int(np.random.SeedSequence().entropy) & MAX_SEED
         return np.random.default_rng(seed), seed
     if isinstance(rng, bool) or not isinstance(rng, numbers.Integral):
-        raise InvalidInstanceError("seed", rng, "must be an integer seed, a numpy Generator or None")
+        raise InvalidArgumentError("seed", rng, "must be an integer seed, a numpy Generator or None")
     seed = int(rng)
     if not 0 <= seed <= MAX_SEED:
-        raise InvalidInstanceError("seed", seed, f"must be in [0, {MAX_SEED}]")
+        raise InvalidArgumentError("seed", seed, f"must be in [0, {MAX_SEED}]")
     return np.random.default_rng(seed), seed
-
-
-def check_int(name: str, value: Any, *, minimum: int | None = None,
-              maximum: int | None = None) -> int:
-    """``value`` as an int, or :class:`InvalidInstanceError` naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        if isinstance(value, float) and value.is_integer():
-            value = int(value)
-        else:
-            raise InvalidInstanceError(name, value, "must be an integer")
-    value = int(value)
-    if minimum is not None and value < minimum:
-        raise InvalidInstanceError(name, value, f"must be >= {minimum}")
-    if maximum is not None and value > maximum:
-        raise InvalidInstanceError(name, value, f"must be <= {maximum}")
-    return value
-
-
-def check_float(name: str, value: Any, *, minimum: float | None = None,
-                maximum: float | None = None, strict_minimum: bool = False,
-                strict_maximum: bool = False) -> float:
-    """``value`` as a finite float within the bounds, or :class:`InvalidInstanceError`."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InvalidInstanceError(name, value, "must be a number")
-    value = float(value)
-    if not math.isfinite(value):
-        raise InvalidInstanceError(name, value, "must be finite")
-    if minimum is not None:
-        if strict_minimum and value <= minimum:
-            raise InvalidInstanceError(name, value, f"must be > {minimum:g}")
-        if not strict_minimum and value < minimum:
-            raise InvalidInstanceError(name, value, f"must be >= {minimum:g}")
-    if maximum is not None:
-        if strict_maximum and value >= maximum:
-            raise InvalidInstanceError(name, value, f"must be < {maximum:g}")
-        if not strict_maximum and value > maximum:
-            raise InvalidInstanceError(name, value, f"must be <= {maximum:g}")
-    return value
-
-
-def check_probability(name: str, value: Any) -> float:
-    """A number in [0, 1]."""
-    return check_float(name, value, minimum=0.0, maximum=1.0)
-
-
-def check_choice(name: str, value: Any, choices: Any) -> str:
-    """``value`` if it is one of ``choices`` (strings), else an error listing them."""
-    if not isinstance(value, str) or value not in choices:
-        raise InvalidInstanceError(name, value, f"must be one of {', '.join(choices)}")
-    return value
 
 
 def generator_meta(name: str, version: int, parameters: dict[str, Any],

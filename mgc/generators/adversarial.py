@@ -24,9 +24,9 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
-from mgc.generators._common import check_float, check_int, generator_meta, resolve_rng
+from mgc.generators._common import generator_meta, resolve_rng
 from mgc.instance import Instance
+from mgc.validation import check_bool, check_float, check_int
 
 __all__ = ["weighted_trap", "unweighted_trap", "lp_gap", "disjoint_copies", "shuffled"]
 
@@ -121,8 +121,7 @@ def _finish(base: Instance, copies: int, idle: int, shuffle: bool, gen, seed, ge
             params: dict[str, Any], known: dict[str, float], name: str) -> Instance:
     meta = generator_meta(gen_name, VERSION, params, seed, known=known)
     inst = disjoint_copies(base, copies, idle_robots=idle, name=name, meta=meta)
-    if not isinstance(shuffle, bool):
-        raise InvalidInstanceError("shuffle", shuffle, "must be true or false")
+    check_bool("shuffle", shuffle)
     return shuffled(inst, gen) if shuffle else inst
 
 
@@ -218,6 +217,5 @@ def lp_gap(k: int = 3, *, shuffle: bool = False, rng: Any = None,
     inst = Instance.from_csr(indptr, cols, np.ones(cols.size), offsets, n,
                              trajectory_names=[f"a{a}" for _ in range(k) for a in range(k)],
                              name=f"lp-gap-k{k}" if name is None else name, meta=meta)
-    if not isinstance(shuffle, bool):
-        raise InvalidInstanceError("shuffle", shuffle, "must be true or false")
+    check_bool("shuffle", shuffle)
     return shuffled(inst, gen) if shuffle else inst

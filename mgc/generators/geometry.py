@@ -55,10 +55,10 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
-from mgc.generators._common import (check_choice, check_float, check_int, generator_meta,
-                                    resolve_rng, round_qualities)
+from mgc.errors import InvalidArgumentError
+from mgc.generators._common import generator_meta, resolve_rng, round_qualities
 from mgc.instance import Instance, check_fits
+from mgc.validation import check_choice, check_float, check_int
 
 __all__ = ["geometric", "scene", "cover", "Scene", "MOTIONS", "TARGET_LAYOUTS",
            "ROBOT_LAYOUTS", "QUALITIES", "motion_primitives"]
@@ -139,19 +139,19 @@ def motion_primitives(motion: str, m: int, step: float) -> tuple[np.ndarray, tup
         return disp, names
     if motion == "grid4":
         if m != 5:
-            raise InvalidInstanceError("m", m, "motion 'grid4' has exactly 5 candidates (stay + 4)")
+            raise InvalidArgumentError("m", m, "motion 'grid4' has exactly 5 candidates (stay + 4)")
         disp = step * np.array([[0, 0], [1, 0], [0, 1], [-1, 0], [0, -1]], dtype=np.float64)
         return disp, ("stay", "E", "N", "W", "S")
     if motion == "offsets":
         s = math.isqrt(m)
         if s * s != m:
-            raise InvalidInstanceError("m", m, "motion 'offsets' needs a perfect square (s x s lattice)")
+            raise InvalidArgumentError("m", m, "motion 'offsets' needs a perfect square (s x s lattice)")
         axis = (np.arange(s) - (s - 1) / 2) * step
         gx, gy = np.meshgrid(axis, axis, indexing="xy")
         disp = np.column_stack([gx.ravel(), gy.ravel()])
         names = tuple(f"dx{dx / step:+g}dy{dy / step:+g}" if (dx or dy) else "stay" for dx, dy in disp)
         return disp, names
-    raise InvalidInstanceError("motion", motion, f"must be one of {', '.join(MOTIONS)}")
+    raise InvalidArgumentError("motion", motion, f"must be one of {', '.join(MOTIONS)}")
 
 
 def _grid_paths(side: float, step: float, robots_xy: np.ndarray, m: int, horizon: int,
@@ -256,7 +256,7 @@ def scene(
     if clusters is None:
         clusters = max(1, k // 2) if targets == "clustered" else None
     elif targets != "clustered":
-        raise InvalidInstanceError("clusters", clusters, "applies only to targets='clustered'")
+        raise InvalidArgumentError("clusters", clusters, "applies only to targets='clustered'")
     else:
         clusters = check_int("clusters", clusters, minimum=1)
     spread = check_float("spread", spread, minimum=0.0)
@@ -264,7 +264,7 @@ def scene(
     horizon = check_int("horizon", horizon, minimum=1)
     obstacles = check_float("obstacles", obstacles, minimum=0.0, maximum=1.0, strict_maximum=True)
     if motion != "graph" and obstacles:
-        raise InvalidInstanceError("obstacles", obstacles, "applies only to motion='graph'")
+        raise InvalidArgumentError("obstacles", obstacles, "applies only to motion='graph'")
     samples = check_int("samples", samples, minimum=1, maximum=1000)
     altitude = check_float("altitude", altitude, minimum=0.0)
     if altitudes is None:
@@ -275,13 +275,13 @@ def scene(
         try:
             levels = tuple(check_float(f"altitudes[{i}]", a, minimum=0.0) for i, a in enumerate(altitudes))
         except TypeError:
-            raise InvalidInstanceError("altitudes", altitudes, "must be a list of numbers") from None
+            raise InvalidArgumentError("altitudes", altitudes, "must be a list of numbers") from None
         if not levels:
-            raise InvalidInstanceError("altitudes", altitudes, "must list at least one altitude")
+            raise InvalidArgumentError("altitudes", altitudes, "must list at least one altitude")
         if len(set(levels)) != len(levels):
-            raise InvalidInstanceError("altitudes", altitudes, "must not repeat an altitude")
+            raise InvalidArgumentError("altitudes", altitudes, "must not repeat an altitude")
         if m % len(levels):
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 "m", m, f"must be a multiple of the {len(levels)} altitude levels")
     target_speed = check_float("target_speed", target_speed, minimum=0.0)
     # Poses (c x T x 6) and target tracks (T x n x 2) come first: refuse what cannot fit.
@@ -440,7 +440,7 @@ def cover(
     docstring for ``quality`` and ``c``. ``decimals`` rounds the qualities.
     """
     if radius is not None and fov is not None:
-        raise InvalidInstanceError("fov", fov, "give a footprint radius or a field of view, not both")
+        raise InvalidArgumentError("fov", fov, "give a footprint radius or a field of view, not both")
     if fov is not None:
         fov = check_float("fov", fov, minimum=0.0, maximum=180.0, strict_minimum=True,
                           strict_maximum=True)
@@ -453,15 +453,15 @@ def cover(
     if isinstance(quality, str) and quality.startswith("sensing:"):
         sensing_kind = quality[len("sensing:"):]
         if not sensing_kind:
-            raise InvalidInstanceError("quality", quality, "name a sensing quality: 'sensing:<kind>'")
+            raise InvalidArgumentError("quality", quality, "name a sensing quality: 'sensing:<kind>'")
     else:
         quality = check_choice("quality", quality, QUALITIES[:-1] + ("sensing:<kind>",))
         if quality == "sensing:<kind>":
-            raise InvalidInstanceError("quality", quality, "replace <kind> by a sensing quality kind")
+            raise InvalidArgumentError("quality", quality, "replace <kind> by a sensing quality kind")
     n = sc.n_targets
     n_cand = sc.poses.shape[0]
     if quality == "inverse-distance" and c == 0 and n_cand and float(sc.poses[:, :, 2].min()) == 0:
-        raise InvalidInstanceError(
+        raise InvalidArgumentError(
             "c", c, "quality 1/(d + c) is unbounded at d = 0: use c > 0 or an altitude > 0")
     cand, tgt, samp, h, rad = _footprint_pairs(sc, radius, fov)
     if sensing_kind is not None:
@@ -490,7 +490,7 @@ def _sensing_qualities(sc: Scene, kind: str, cand: np.ndarray, tgt: np.ndarray):
         module = importlib.import_module("mgc.sensing.quality")
         func = module.trajectory_qualities
     except (ImportError, AttributeError):
-        raise InvalidInstanceError(
+        raise InvalidArgumentError(
             "quality", f"sensing:{kind}",
             "needs mgc.sensing.quality.trajectory_qualities, which this installation of mgc "
             "does not provide (yet); use a built-in quality: inverse-distance, binary, linear",
@@ -512,15 +512,15 @@ def _sensing_qualities(sc: Scene, kind: str, cand: np.ndarray, tgt: np.ndarray):
         try:
             qual = np.asarray(func(kind, sc.poses[c0:c1], targets), dtype=np.float64)
         except ValueError as exc:
-            raise InvalidInstanceError("quality", f"sensing:{kind}", str(exc)) from None
+            raise InvalidArgumentError("quality", f"sensing:{kind}", str(exc)) from None
         if qual.shape != (c1 - c0, sub.size):
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 "quality", f"sensing:{kind}",
                 f"trajectory_qualities returned shape {qual.shape}, expected {(c1 - c0, sub.size)}")
         vals = qual[rows - c0, inverse]
         bad = ~np.isfinite(vals) | (vals < 0)
         if bad.any():
-            raise InvalidInstanceError("quality", f"sensing:{kind}",
+            raise InvalidArgumentError("quality", f"sensing:{kind}",
                                        f"trajectory_qualities returned {vals[bad][0]!r}")
         keep = vals > 0
         out_c.append(rows[keep]); out_t.append(cols[keep]); out_q.append(vals[keep])

@@ -18,10 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
-from mgc.generators._common import (check_choice, check_float, check_int, check_probability,
-                                    csr_from_rows, generator_meta, resolve_rng, round_qualities)
+from mgc.errors import InvalidArgumentError
+from mgc.generators._common import csr_from_rows, generator_meta, resolve_rng, round_qualities
 from mgc.instance import Instance, check_fits
+from mgc.validation import check_bool, check_choice, check_float, check_int, check_probability
 
 __all__ = ["random_instance", "QUALITY_DISTRIBUTIONS"]
 
@@ -77,16 +77,14 @@ def random_instance(
     m = check_int("m", m, minimum=1)
     n = check_int("n", n, minimum=0)
     density = check_probability("density", density)
-    if not isinstance(weighted, bool):
-        raise InvalidInstanceError("weighted", weighted, "must be true or false")
-    if not isinstance(variable_m, bool):
-        raise InvalidInstanceError("variable_m", variable_m, "must be true or false")
+    weighted = check_bool("weighted", weighted)
+    variable_m = check_bool("variable_m", variable_m)
     quality = check_choice("quality", quality, QUALITY_DISTRIBUTIONS)
     scale = check_float("scale", scale, minimum=0.0, strict_minimum=True)
     if quality == "integer" and not scale.is_integer():
-        raise InvalidInstanceError("scale", scale, "must be an integer >= 1 for quality 'integer'")
+        raise InvalidArgumentError("scale", scale, "must be an integer >= 1 for quality 'integer'")
     if quality == "integer" and scale < 1:
-        raise InvalidInstanceError("scale", scale, "must be an integer >= 1 for quality 'integer'")
+        raise InvalidArgumentError("scale", scale, "must be an integer >= 1 for quality 'integer'")
     if decimals is not None:
         decimals = check_int("decimals", decimals, minimum=0, maximum=15)
     # Refuse sizes that cannot fit before allocating anything (expected qualities: k m n density).

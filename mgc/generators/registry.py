@@ -154,9 +154,9 @@ def get_kind(kind: str) -> Kind:
     try:
         return KINDS[kind]
     except (KeyError, TypeError):
-        from mgc.errors import InvalidInstanceError
+        from mgc.errors import InvalidArgumentError
 
-        raise InvalidInstanceError(
+        raise InvalidArgumentError(
             "kind", kind, f"unknown generator kind; known: {', '.join(KINDS)}") from None
 
 
@@ -169,14 +169,14 @@ def generate(kind: str, *, seed: Any = None, **params: Any) -> Any:
     known = {p.name for p in spec.params} | {"name"}
     for key in params:
         if key not in known:
-            from mgc.errors import InvalidInstanceError
+            from mgc.errors import InvalidArgumentError
 
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 key, params[key],
                 f"not a parameter of {kind!r} (its parameters: {', '.join(p.name for p in spec.params)})")
     missing = [p.name for p in spec.params if p.required and p.name not in params]
     if missing:
-        from mgc.errors import InvalidInstanceError
+        from mgc.errors import InvalidArgumentError
 
-        raise InvalidInstanceError(missing[0], None, f"required by generator {kind!r}")
+        raise InvalidArgumentError(missing[0], None, f"required by generator {kind!r}")
     return spec.function(**params, rng=seed)

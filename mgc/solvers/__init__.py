@@ -1,10 +1,10 @@
 """Solvers for weighted MGC behind one entry point, :func:`solve`.
 
-Each solver module declares ``METHODS = {name: (function_name, kind, summary)}``; modules in
-this package are discovered, so adding a method touches no other file. ``kind`` is one of
-``"heuristic"`` (an assignment, a guarantee, maybe a bound), ``"exact"`` (proves optimality
-unless a limit stops it) or ``"relaxation"`` (a bound only). Backends (HiGHS, cvxpy) are
-imported only when a method that needs them runs.
+Every method is described by one :class:`~mgc.solvers.registry.Method` record (name,
+function, kind, guarantee, options, time limit, version); :mod:`mgc.solvers.registry`
+explains where records come from (mgc's own modules, the ``mgc.methods`` entry point group,
+:func:`register_method`). Backends (HiGHS, cvxpy) are imported only when a method that needs
+them runs.
 
 >>> import mgc
 >>> inst = mgc.Instance.from_covers([[{0: 1.5}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
@@ -12,136 +12,120 @@ imported only when a method that needs them runs.
 1.5
 >>> mgc.solve(inst, method="brute-force").objective
 2.0
+>>> mgc.solve(inst, method=lambda inst: [1, 0]).objective   # any callable is a method
+2.0
 """
 
 from __future__ import annotations
 
-import importlib
-import inspect
-import math
-import numbers
-import pkgutil
+import textwrap
 import time
-from dataclasses import dataclass
-from typing import Any, Callable
+from collections.abc import Callable, Sequence
+from typing import Any
 
-from mgc.errors import InvalidInstanceError
+import numpy as np
+
+from mgc.errors import InvalidArgumentError, SolverError
 from mgc.instance import Instance
-from mgc.result import OPTIMALITY_TOLERANCE, Result, Status
+from mgc.result import HAS_ASSIGNMENT, Result, Status, settle_status
+from mgc.solvers.registry import (Guarantee, Method, is_builtin, method_info, methods,
+                                  register_method, resolve_method, unregister_method)
+from mgc.validation import check_time_limit
 
-__all__ = ["solve", "methods", "method_info", "MethodInfo"]
-
-
-@dataclass(frozen=True)
-class MethodInfo:
-    """A registered method: its name, kind, one-line summary and implementing function."""
-
-    name: str
-    kind: str
-    summary: str
-    module: str
-    function: str
-
-    def load(self) -> Callable[..., Result]:
-        return getattr(importlib.import_module(self.module), self.function)
+__all__ = ["solve", "methods", "method_info", "register_method", "unregister_method",
+           "Method", "Guarantee"]
 
 
-_REGISTRY: dict[str, MethodInfo] | None = None
+def _as_result(instance: Instance, record: Method, out: Any) -> Result:
+    """A third-party method's answer as a checked :class:`Result` (objective recomputed)."""
+    from mgc.objective import evaluate
+
+    if isinstance(out, Result):
+        if out.assignment is None:
+            if out.status in HAS_ASSIGNMENT:
+                raise SolverError(f"method {record.name!r} reported {out.status.value} "
+                                  "without an assignment")
+            return out
+        try:
+            assignment = instance.check_assignment(out.assignment)
+        except InvalidArgumentError as exc:
+            raise SolverError(f"method {record.name!r} returned an invalid assignment: {exc}") from None
+        return out.replace(objective=evaluate(instance, assignment))
+    if isinstance(out, (Sequence, np.ndarray)) and not isinstance(out, (str, bytes)):
+        try:
+            assignment = instance.check_assignment(out)
+        except InvalidArgumentError as exc:
+            raise SolverError(f"method {record.name!r} returned an invalid assignment: {exc}") from None
+        return Result(method=record.name, status=Status.APPROXIMATE,
+                      objective=evaluate(instance, assignment), assignment=tuple(assignment),
+                      bound=None, message=f"assignment returned by {record.name}")
+    raise SolverError(f"method {record.name!r} returned a {type(out).__name__}, not an "
+                      "mgc.Result or an assignment")
 
 
-def _registry() -> dict[str, MethodInfo]:
-    global _REGISTRY
-    if _REGISTRY is None:
-        found: dict[str, MethodInfo] = {}
-        first = {"greedy": 0, "exact": 1, "brute_force": 2}
-        infos = sorted(pkgutil.iter_modules(__path__), key=lambda i: (first.get(i.name, 9), i.name))
-        for info in infos:
-            if info.name.startswith("_"):
-                continue
-            module = importlib.import_module(f"{__name__}.{info.name}")
-            for name, (function, kind, summary) in getattr(module, "METHODS", {}).items():
-                if name in found:
-                    raise RuntimeError(f"method {name!r} registered twice")
-                found[name] = MethodInfo(name, kind, summary, module.__name__, function)
-        _REGISTRY = found
-    return _REGISTRY
-
-
-def methods() -> list[str]:
-    """The names of all registered methods, in registration order by module."""
-    return list(_registry())
-
-
-def method_info(name: str) -> MethodInfo:
-    """The :class:`MethodInfo` of ``name``; a ValueError naming the known methods otherwise."""
-    registry = _registry()
-    if name not in registry:
-        raise InvalidInstanceError("method", name, f"unknown method; known: {', '.join(registry)}")
-    return registry[name]
-
-
-def _check_time_limit(time_limit: Any) -> float | None:
-    if time_limit is None:
-        return None
-    if isinstance(time_limit, bool) or not isinstance(time_limit, numbers.Real) \
-            or not math.isfinite(time_limit) or time_limit <= 0:
-        raise InvalidInstanceError("time_limit", time_limit, "must be a finite number of seconds > 0")
-    return float(time_limit)
-
-
-def solve(instance: Instance, *, method: str = "greedy", time_limit: float | None = None,
-          rng: Any = None, **options: Any) -> Result:
-    """Solve ``instance`` with ``method``; see :func:`methods` for the names.
+def solve(instance: Instance, *, method: str | Method | Callable[..., Any] = "greedy",
+          time_limit: float | None = None, rng: Any = None, **options: Any) -> Result:
+    """Solve ``instance`` with ``method``.
 
     Parameters
     ----------
     instance : Instance
-    method : str
-        One of :func:`methods` (``mgc methods`` prints them with their guarantees):
-        ``"greedy"`` (Algorithm 1 of the paper; objective >= OPT/2), ``"lazy-greedy"``,
-        ``"ilp"`` (exact, HiGHS), ``"ilp-cvxpy"``, ``"lp"`` (LP bound, HiGHS),
-        ``"lp-cvxpy"`` (Clarabel), ``"brute-force"``, ``"lp-round"`` (objective >=
-        (1 - 1/e) LP), ``"local-search"``, ``"non-oblivious-local-search"`` and ``"best"``
-        (the best of the heuristics, with the LP's certified bound).
+    method : str, Method or callable
+        A registered name (``mgc methods`` prints them with their guarantees; see below), a
+        :class:`~mgc.solvers.registry.Method`, or a callable ``f(instance, **options)``
+        returning a :class:`~mgc.Result` or an assignment (its objective is recomputed).
     time_limit : float, optional
-        Seconds; exact methods stop there with status ``feasible``, keeping the incumbent and
-        the best bound.
+        Seconds, for the methods that take one (their record's ``takes_time_limit``; the
+        others, near-linear, ignore it). An exact method stopped there reports ``feasible``
+        with the incumbent, the best bound and ``limit``; a heuristic cut short stays
+        ``approximate`` and names the ``limit``.
     rng : seed or numpy.random.Generator, optional
         For randomised methods (passed only to methods that take it).
     **options
-        Method-specific keyword options (e.g. ``formulation="threshold"`` for ``ilp``). An
-        option the method does not take is an error naming the ones it does.
+        Method-specific keyword options (e.g. ``formulation="threshold"`` for ``ilp``),
+        checked against the method's record before anything runs: an option the method does
+        not take, or a bad value, is an :class:`~mgc.errors.InvalidArgumentError` naming it.
 
     Returns
     -------
     Result
-        ``seconds`` covers the whole call. A heuristic whose own proven bound meets its
-        objective (relative gap <= 1e-9) is reported ``optimal``, whatever the method: the
-        status says what is proven, not which algorithm ran.
+        ``seconds`` covers the whole call. The status follows the rules of
+        :mod:`mgc.result` (:func:`~mgc.result.settle_status`): a heuristic whose own proven
+        bound meets its objective is reported ``optimal``; ``feasible`` only comes from an
+        exact method stopped by a limit.
+
+    Registered methods
+    ------------------
+    {methods}
     """
     if not isinstance(instance, Instance):
-        raise InvalidInstanceError("instance", type(instance).__name__, "must be an mgc.Instance")
-    info = method_info(method)
-    time_limit = _check_time_limit(time_limit)
-    function = info.load()
-    params = inspect.signature(function).parameters
-    accepted = [p for p in params if p not in ("instance",)]
-    for key in options:
-        if key not in params or key in ("time_limit", "rng"):
-            extra = [p for p in accepted if p not in ("time_limit", "rng")]
-            raise InvalidInstanceError(
-                "options", key,
-                f"method {method!r} takes {', '.join(extra) if extra else 'no options'}",
-            )
-    kwargs = dict(options)
-    kwargs["time_limit"] = time_limit
-    if "rng" in params:
+        raise InvalidArgumentError("instance", type(instance).__name__, "must be an mgc.Instance")
+    record = resolve_method(method)
+    time_limit = check_time_limit(time_limit)
+    kwargs = record.check_options(options)
+    if record.takes_time_limit:
+        kwargs["time_limit"] = time_limit
+    if record.takes_rng:
         kwargs["rng"] = rng
     t0 = time.perf_counter()
-    result = function(instance, **kwargs)
-    changes: dict[str, Any] = {"method": method, "seconds": time.perf_counter() - t0}
-    if result.status is Status.APPROXIMATE and result.gap is not None \
-            and result.gap <= OPTIMALITY_TOLERANCE:
-        changes["status"] = Status.OPTIMAL
-        changes["message"] = result.message + "; proven optimal by its own bound"
-    return result.replace(**changes)
+    out = record.function(instance, **kwargs)
+    seconds = time.perf_counter() - t0
+    result = out if is_builtin(record) else _as_result(instance, record, out)
+    result = settle_status(result, record.kind)
+    return result.replace(method=record.name, seconds=seconds)
+
+
+def _method_list() -> str:
+    """The "Registered methods" section of :func:`solve`'s docstring, from the records."""
+    lines = []
+    for name in methods(own_only=True):
+        m = method_info(name)
+        lines.append(f"``{m.name}`` ({m.kind})")
+        lines += textwrap.wrap(f"{m.summary}. Guarantee: {m.guarantee.statement}.", 84,
+                               initial_indent="    ", subsequent_indent="    ")
+    lines += textwrap.wrap("Methods of installed plugins (entry point group ``mgc.methods``) "
+                           "and of :func:`register_method` are listed by ``mgc methods``.", 88)
+    return "\n    ".join(lines)
+
+
+solve.__doc__ = (solve.__doc__ or "").replace("{methods}", _method_list())

@@ -10,9 +10,9 @@ smallest of the valid bounds met on the way -- the LP's certified B(w) (almost a
 smallest), greedy's bound, and B(final coverage) of each local search -- and the
 certificate w of that bound is carried when it is of the B(w) form.
 
-Guarantee::
+Guarantee (the largest of its parts', :data:`GUARANTEE`)::
 
-    objective >= max(f(greedy), f(lp-round)) >= (1 - 1/e) * LP >= (1 - 1/e) * OPT,
+    objective >= max(f(greedy), f(lp-round)) >= (1 - (1 - 1/k)^k) * OPT >= (1 - 1/e) * OPT,
     objective <= OPT <= bound <= LP's B(w),
 
 so ``stats["certified_ratio"] = objective / bound`` is a proven lower bound on
@@ -21,8 +21,9 @@ objective / OPT for this instance, typically far above 1 - 1/e (see
 bound and seconds and ``stats["winner"]`` names the one returned.
 
 With ``time_limit``, the LP gets what is left after greedy and the first local search; if it
-does not finish, the best of greedy and local search is returned with status ``feasible``
-and limit ``"time"`` (greedy's 1/2 guarantee still holds).
+does not finish, the best of greedy and local search is returned, still ``approximate`` (a
+heuristic's answer) with ``limit`` naming the LP's limit (greedy's 1/2 guarantee still
+holds).
 
 Running time: greedy + local search + one LP solve + rounding + local search; the LP
 dominates on all but the smallest instances.
@@ -35,6 +36,13 @@ from typing import Any
 
 from mgc.instance import Instance
 from mgc.result import Result, Status
+from mgc.solvers.greedy import GUARANTEE as GREEDY
+from mgc.solvers.greedy import greedy
+from mgc.solvers.local_search import METHODS as LOCAL_SEARCHES
+from mgc.solvers.local_search import local_search, non_oblivious_local_search
+from mgc.solvers.registry import Guarantee, Method
+from mgc.solvers.rounding import GUARANTEE as LP_ROUND
+from mgc.solvers.rounding import lp_round
 
 __all__ = ["best"]
 
@@ -43,14 +51,11 @@ def best(instance: Instance, *, time_limit: float | None = None,
          lp_options: dict[str, Any] | str = "auto") -> Result:
     """Best of greedy, two local searches, lp-round and local search from it (see module).
 
-    Guarantee: ``objective >= (1 - 1/e) * LP >= (1 - 1/e) * OPT`` and ``bound <= LP's B(w)``;
-    status ``approximate`` (``feasible`` with limit ``"time"`` if the LP did not finish).
+    Guarantee: ``objective >= (1 - (1 - 1/k)^k) * OPT >= (1 - 1/e) * OPT`` and
+    ``bound <= LP's B(w)``; status ``approximate`` (with ``limit`` set if the LP did not
+    finish: then ``objective >= OPT / 2``).
     ``lp_options`` go to the LP solve (see :func:`mgc.solvers.rounding.lp_round`).
     """
-    from mgc.solvers.greedy import greedy
-    from mgc.solvers.local_search import local_search, non_oblivious_local_search
-    from mgc.solvers.rounding import lp_round
-
     t0 = time.perf_counter()
 
     def remaining() -> float | None:
@@ -64,7 +69,7 @@ def best(instance: Instance, *, time_limit: float | None = None,
                  non_oblivious_local_search(instance, start=g, polish=True,
                                             time_limit=remaining())))
     r = lp_round(instance, time_limit=remaining(), lp_options=lp_options)
-    lp_finished = r.status is Status.APPROXIMATE
+    lp_finished = r.limit is None  # otherwise lp-round fell back to greedy
     if lp_finished:
         runs.append(("lp-round", r))
         runs.append(("local-search from lp-round",
@@ -80,7 +85,7 @@ def best(instance: Instance, *, time_limit: float | None = None,
         "winner": winner_name,
         "bound_from": bound_from,
         "certified_ratio": ratio,
-        "guarantee": "objective >= (1 - 1/e) * LP >= (1 - 1/e) * OPT" if lp_finished
+        "guarantee": "objective >= (1 - (1 - 1/k)^k) * OPT" if lp_finished
         else "objective >= OPT / 2 (the LP did not finish)",
         "candidates": [{"method": name, "objective": res.objective, "bound": res.bound,
                         "seconds": res.seconds} for name, res in runs],
@@ -88,16 +93,25 @@ def best(instance: Instance, *, time_limit: float | None = None,
     if lp_finished:
         stats["lp_bound"] = r.stats["lp_bound"]
         stats["guarantee_factor"] = r.stats["guarantee_factor"]
-    status = Status.APPROXIMATE if lp_finished else Status.FEASIBLE
     limit = None if lp_finished else (r.limit or "time")
     message = (f"best of {', '.join(n for n, _ in runs)}: {winner_name} wins; "
                f"certified ratio objective/bound = {ratio:.6f}")
-    return Result(method="best", status=status, objective=winner.objective,
+    return Result(method="best", status=Status.APPROXIMATE, objective=winner.objective,
                   assignment=winner.assignment, bound=bound, seconds=time.perf_counter() - t0,
                   message=message, limit=limit, stats=stats, certificate=cert)
 
 
-METHODS = {
-    "best": ("best", "heuristic", "best of greedy, local searches and lp-round; bound = "
-             "certified LP, so objective/bound is a proven ratio"),
-}
+#: The best of its parts' guarantees: lp-round's 1 - (1 - 1/k)^k, for every k.
+GUARANTEE = Guarantee.best_of(
+    [GREEDY, *(m.guarantee for m in LOCAL_SEARCHES), LP_ROUND],
+    statement="objective >= the best of its parts' guarantees: greedy's OPT / 2, the local "
+              "searches', lp-round's (1 - (1 - 1/k)^k) OPT; bound <= the LP's certified B(w). "
+              "If the LP is cut by the time limit: >= OPT / 2",
+    source="its parts' (greedy, local_search, rounding)")
+
+METHODS = (
+    Method("best", best, "heuristic", GUARANTEE,
+           "the best of greedy, local search, non-oblivious search and lp-round (and local "
+           "search from it), with the LP's certified bound: a proven ratio without an ILP",
+           option_help={"lp_options": "HiGHS options for the LP (see lp-round)"}),
+)

@@ -18,6 +18,8 @@ from mgc.errors import ProblemTooLargeError
 from mgc.instance import Instance
 from mgc.objective import dual_bound, evaluate
 from mgc.result import Result, Status
+from mgc.solvers.registry import Guarantee, Method, one
+from mgc.validation import check_int
 
 __all__ = ["brute_force", "MAX_ASSIGNMENTS"]
 
@@ -31,6 +33,7 @@ def brute_force(instance: Instance, *, time_limit: float | None = None,
                 max_assignments: int = MAX_ASSIGNMENTS) -> Result:
     """The exact optimum by enumeration (``status="optimal"``, ``bound == objective``)."""
     t0 = time.perf_counter()
+    max_assignments = _check_max(max_assignments)
     counts = [int(m) for m in instance.trajectory_counts]
     total = math.prod(counts)
     if total > max_assignments:
@@ -72,7 +75,16 @@ def brute_force(instance: Instance, *, time_limit: float | None = None,
                   message=f"enumerated {total} assignments", stats={"assignments": total})
 
 
-METHODS = {
-    "brute-force": ("brute_force", "exact",
-                    f"enumerate every assignment (refuses above {MAX_ASSIGNMENTS} of them)"),
-}
+def _check_max(value: object) -> int:
+    return check_int("max_assignments", value, minimum=1)
+
+
+METHODS = (
+    Method("brute-force", brute_force, "exact", Guarantee(
+        "objective = OPT (the lexicographically smallest optimal assignment); at a time limit "
+        "the best assignment enumerated so far", "enumeration", "1", one),
+        f"enumeration of every assignment; refuses above {MAX_ASSIGNMENTS:,} of them "
+        "(ProblemTooLargeError)",
+        option_help={"max_assignments": "refuse instances with more assignments than this"},
+        option_checks={"max_assignments": _check_max}),
+)

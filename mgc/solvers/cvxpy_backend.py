@@ -9,11 +9,12 @@ arXiv:2405.12762). cvxpy is imported only here, and only when such a method runs
 from __future__ import annotations
 
 import time
+import warnings
 from typing import Any
 
 import numpy as np
 
-from mgc.errors import SolverError
+from mgc.errors import InvalidArgumentError, SolverError
 from mgc.solvers.formulation import Formulation
 from mgc.solvers.highs import DEFAULT_MIP_OPTIONS, BackendAnswer, load_highspy
 
@@ -75,9 +76,15 @@ def solve_cvxpy(
     opts.update(options or {})
     t1 = time.perf_counter()
     try:
-        problem.solve(solver=solver, **opts)
+        with warnings.catch_warnings():  # the status says "inaccurate"; no warning on top
+            warnings.filterwarnings("ignore", "Solution may be inaccurate", UserWarning)
+            problem.solve(solver=solver, **opts)
     except cp.error.SolverError as exc:
         raise SolverError(f"cvxpy/{solver} failed: {exc}") from None
+    except (TypeError, ValueError) as exc:
+        if not options:  # pragma: no cover - mgc's own settings are accepted
+            raise SolverError(f"cvxpy/{solver} failed: {exc}") from None
+        raise InvalidArgumentError("options", options, f"{solver} rejects them: {exc}") from None
     solve = time.perf_counter() - t1
     status = str(problem.status)
     if status not in CVXPY_STATUS:

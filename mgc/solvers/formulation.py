@@ -36,6 +36,8 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
+from mgc._csr import concat_ranges
+from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.objective import coverage
 
@@ -92,7 +94,7 @@ class Formulation:
             # y = 1 on the best chosen candidate of each shared target (first one on ties).
             entries = self.aux_entry
             if entries.size:
-                row = np.searchsorted(instance.indptr, entries, side="right") - 1
+                row = instance.entry_candidate[entries]
                 is_chosen = np.zeros(instance.n_candidates, dtype=bool)
                 is_chosen[chosen] = True
                 cov = coverage(instance, assignment)
@@ -112,16 +114,8 @@ class Formulation:
 def _shared_mask(instance: Instance) -> np.ndarray:
     """Per stored entry: is its quality positive and its target seen (with a positive quality)
     by candidates of two or more robots? Also returns the per-target flag."""
-    n = instance.n_targets
-    entry_robot = np.repeat(instance.robot_of, np.diff(instance.indptr))
-    t = instance.indices
-    positive = instance.data > 0
-    lo = np.full(n, np.iinfo(np.int64).max)
-    hi = np.full(n, -1)
-    np.minimum.at(lo, t[positive], entry_robot[positive])
-    np.maximum.at(hi, t[positive], entry_robot[positive])
-    shared_target = hi > lo
-    return shared_target[t] & positive, shared_target
+    shared_target = instance.shared_targets
+    return shared_target[instance.indices] & (instance.data > 0), shared_target
 
 
 def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assignment", *,
@@ -132,10 +126,10 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
     quality gets its variables and rows): the plain textbook model, kept as a baseline.
     """
     if kind not in KINDS:
-        raise ValueError(f"unknown formulation {kind!r}; known: {', '.join(KINDS)}")
+        raise InvalidArgumentError("formulation", kind, f"must be one of {', '.join(KINDS)}")
     k, n_s = instance.n_robots, instance.n_candidates
-    indptr, t_of, q = instance.indptr, instance.indices, instance.data
-    row_of = np.repeat(np.arange(n_s), np.diff(indptr))
+    t_of, q = instance.indices, instance.data
+    row_of = instance.entry_candidate
     shared_entry, shared_target = _shared_mask(instance)
     if not reduce:
         shared_entry = instance.data > 0
@@ -187,8 +181,6 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
         last_of_level = np.repeat(tgt_end, np.diff(np.r_[-1, tgt_end]))
         last[:] = last_of_level
         span = last[level_id] - level_id + 1
-        from mgc.objective import concat_ranges
-
         rows_z = concat_ranges(level_id, span)
         cols_z = np.repeat(er, span)
         z = n_s + np.arange(n_aux)

@@ -44,18 +44,24 @@ from __future__ import annotations
 
 import heapq
 import time
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 
 from mgc.instance import Instance
 from mgc.objective import coverage_of_candidates, evaluate, marginal_gains, robot_best_gains
 from mgc.result import Result, Status
+from mgc.solvers.registry import Guarantee, Method, half
+from mgc.validation import check_choice
 
-__all__ = ["TIE_RTOL", "tie_tolerance", "greedy", "lazy_greedy", "greedy_certificate"]
+__all__ = ["TIE_RTOL", "ENGINES", "tie_tolerance", "greedy", "lazy_greedy", "greedy_certificate"]
 
 #: Relative tie tolerance of the greedy choice (times the instance's total weight).
 TIE_RTOL = 1e-10
+
+#: Implementations of the greedy kernel: compiled by numba, or the same code interpreted.
+Engine = Literal["numba", "python"]
+ENGINES: tuple[str, ...] = get_args(Engine)
 
 
 def tie_tolerance(instance: Instance) -> float:
@@ -211,19 +217,16 @@ def _compiled_kernel():
     return _COMPILED
 
 
-def greedy(instance: Instance, *, time_limit: float | None = None, engine: str = "numba") -> Result:
+def greedy(instance: Instance, *, engine: Engine = "numba") -> Result:
     """Algorithm 1 exactly, with incremental gains; bound over all greedy prefixes.
 
-    Guarantee: ``objective >= OPT / 2`` and ``objective <= OPT <= bound``. ``engine`` is
-    ``"numba"`` (the compiled kernel, default) or ``"python"`` (the same kernel interpreted;
-    slow, for checking). ``time_limit`` is accepted for a uniform interface; greedy always
-    finishes in near-linear time.
+    Guarantee: ``objective >= (OPT - k tau) / 2`` (``OPT / 2`` without near-ties) and
+    ``objective <= OPT <= bound``. ``engine`` is ``"numba"`` (the compiled kernel, default)
+    or ``"python"`` (the same kernel interpreted; slow, for checking). It takes no time
+    limit: it always finishes in near-linear time.
     """
     t0 = time.perf_counter()
-    if engine not in ("numba", "python"):
-        from mgc.errors import InvalidInstanceError
-
-        raise InvalidInstanceError("engine", engine, "known: numba, python")
+    check_choice("engine", engine, ENGINES)
     kernel = _compiled_kernel() if engine == "numba" else _greedy_kernel
     k = instance.n_robots
     csc = instance.qualities_csc
@@ -243,7 +246,7 @@ def greedy(instance: Instance, *, time_limit: float | None = None, engine: str =
                    {"gain_updates": int(updates), "engine": engine})
 
 
-def lazy_greedy(instance: Instance, *, time_limit: float | None = None) -> Result:
+def lazy_greedy(instance: Instance) -> Result:
     """Algorithm 1 with Minoux's lazy evaluations: the same assignment as :func:`greedy`.
 
     Stale gains are upper bounds (submodularity), so a candidate whose stale gain is below
@@ -298,9 +301,21 @@ def lazy_greedy(instance: Instance, *, time_limit: float | None = None) -> Resul
                    t0, {"evaluations": evaluations})
 
 
-METHODS = {
-    "greedy": ("greedy", "heuristic", "Algorithm 1 of the paper (incremental gains); >= OPT/2, "
-               "bound over all greedy prefixes"),
-    "lazy-greedy": ("lazy_greedy", "heuristic", "Algorithm 1 with lazy (Minoux) evaluations; "
-                    "same assignment as greedy"),
-}
+#: Algorithm 1's guarantee (Theorem 2 of the paper), shared by both implementations.
+GUARANTEE = Guarantee(
+    "objective >= (OPT - k tau) / 2, tau = 1e-10 W the tie tolerance (OPT / 2 without "
+    "near-ties); bound >= OPT",
+    "Tokekar, Isler and Franchi 2014, Theorem 2; Fisher, Nemhauser and Wolsey 1978, "
+    "doi:10.1007/BFb0121195", "1/2", half)
+
+METHODS = (
+    Method("greedy", greedy, "heuristic", GUARANTEE,
+           "Algorithm 1 of the paper (ties: lowest robot, then lowest trajectory) with "
+           "incremental gains; bound = min(2 f(G) + k tau, best greedy-prefix bound) with its "
+           "dual certificate",
+           option_help={"engine": "numba (compiled kernel) or python (the same code, "
+                                  "interpreted)"}),
+    Method("lazy-greedy", lazy_greedy, "heuristic", GUARANTEE,
+           "the same assignment with Minoux's lazy evaluations; bound from the empty and the "
+           "full prefix"),
+)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import SolverError
+from mgc.errors import InvalidArgumentError, SolverError
 from mgc.solvers.formulation import Formulation
 
 __all__ = ["load_highspy", "check_options", "BackendAnswer", "solve_highs", "LIMITS", "DEFAULT_MIP_OPTIONS"]
@@ -91,8 +91,12 @@ def load_highspy():
     return highspy
 
 
-def check_options(options: dict[str, Any] | None) -> None:
-    """Raise :class:`SolverError` naming the first option HiGHS does not accept."""
+def check_options(options: dict[str, Any] | None, *, field: str = "options") -> None:
+    """Raise :class:`~mgc.errors.InvalidArgumentError` naming the first option HiGHS rejects.
+
+    The options are the caller's (bad input, not a solver failure); ``field`` names the
+    argument they came in (``"options"``, ``"lp_options"``).
+    """
     if not options:
         return
     highspy = load_highspy()
@@ -100,7 +104,12 @@ def check_options(options: dict[str, Any] | None) -> None:
     h.setOptionValue("output_flag", False)
     for name, value in options.items():
         if h.setOptionValue(name, value) != highspy.HighsStatus.kOk:
-            raise SolverError(f"HiGHS rejected option {name} = {value!r}")
+            raise _rejected(field, name, value)
+
+
+def _rejected(field: str, name: str, value: Any) -> InvalidArgumentError:
+    return InvalidArgumentError(f"{field}[{name!r}]", value,
+                                "HiGHS rejects this option or value (see the HiGHS options list)")
 
 
 def solve_highs(
@@ -114,21 +123,23 @@ def solve_highs(
     """Solve ``form`` with HiGHS; ``integer=False`` solves the LP relaxation.
 
     ``start`` is a full feasible point (``form.point_from``) given to HiGHS as a MIP start.
-    ``options`` are passed to ``Highs.setOptionValue`` after mgc's defaults (an unknown
-    option or a bad value raises :class:`SolverError` naming it).
+    ``options`` are passed to ``Highs.setOptionValue`` after mgc's defaults, so they override
+    them; an option HiGHS rejects is the caller's error (:class:`InvalidArgumentError` naming
+    it), one of mgc's own a :class:`SolverError`.
     """
     highspy = load_highspy()
     t0 = time.perf_counter()
     h = highspy.Highs()
     h.setOptionValue("output_flag", False)
-    merged: dict[str, Any] = dict(DEFAULT_MIP_OPTIONS) if integer else {}
+    own: dict[str, Any] = dict(DEFAULT_MIP_OPTIONS) if integer else {}
     if time_limit is not None:
-        merged["time_limit"] = float(time_limit)
-    merged.update(options or {})
-    for name, value in merged.items():
-        status = h.setOptionValue(name, value)
-        if status != highspy.HighsStatus.kOk:
-            raise SolverError(f"HiGHS rejected option {name} = {value!r}")
+        own["time_limit"] = float(time_limit)
+    for name, value in own.items():
+        if h.setOptionValue(name, value) != highspy.HighsStatus.kOk:
+            raise SolverError(f"HiGHS rejected mgc's option {name} = {value!r}")
+    for name, value in (options or {}).items():
+        if h.setOptionValue(name, value) != highspy.HighsStatus.kOk:
+            raise _rejected("options", name, value)
     A = form.A
     kind = int(highspy.HighsVarType.kInteger.value) if integer else int(highspy.HighsVarType.kContinuous.value)
     integrality = np.where(form.integer, kind, int(highspy.HighsVarType.kContinuous.value)).astype(np.int32)

@@ -63,20 +63,25 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
-from mgc.objective import concat_ranges, coverage, dual_bound, evaluate
+from mgc._csr import concat_ranges, row_positions
+from mgc.objective import coverage, dual_bound, evaluate
 from mgc.result import Result, Status
 from mgc.solvers.greedy import tie_tolerance
+from mgc.solvers.registry import Guarantee, Method, half, one_minus_inv_e
+from mgc.validation import check_bool, check_choice, check_int
 
 __all__ = ["local_search", "non_oblivious_local_search", "fw_weights", "potential",
            "STRATEGIES", "DEFAULT_MAX_PASSES"]
 
-STRATEGIES = ("first", "best")
+#: How a pass picks its move: the first improving robot, or the single best swap.
+Strategy = Literal["first", "best"]
+STRATEGIES: tuple[str, ...] = get_args(Strategy)
 
 #: Default cap on passes (scans of the whole neighbourhood).
 DEFAULT_MAX_PASSES = 1000
@@ -107,8 +112,7 @@ def potential(instance: Instance, assignment: Any, beta: Any = None) -> float:
     """
     rows = instance.candidates_of(assignment)
     beta = fw_weights(instance.n_robots) if beta is None else np.asarray(beta, dtype=np.float64)
-    lo = instance.indptr[rows]
-    pos = concat_ranges(lo, instance.indptr[rows + 1] - lo)
+    pos = row_positions(instance.indptr, rows)
     t = instance.indices[pos].astype(np.int64)
     q = instance.data[pos]
     order = np.lexsort((-q, t))
@@ -127,15 +131,11 @@ def potential(instance: Instance, assignment: Any, beta: Any = None) -> float:
 
 # ---------------------------------------------------------------------------- shared
 def _check_strategy(strategy: Any) -> str:
-    if strategy not in STRATEGIES:
-        raise InvalidInstanceError("strategy", strategy, f"known: {', '.join(STRATEGIES)}")
-    return strategy
+    return check_choice("strategy", strategy, STRATEGIES)
 
 
 def _check_passes(max_passes: Any) -> int:
-    if isinstance(max_passes, bool) or not isinstance(max_passes, int) or max_passes < 0:
-        raise InvalidInstanceError("max_passes", max_passes, "must be an integer >= 0")
-    return max_passes
+    return check_int("max_passes", max_passes, minimum=0)
 
 
 def _start(instance: Instance, start: Any) -> tuple[np.ndarray, Result | None, str]:
@@ -150,12 +150,12 @@ def _start(instance: Instance, start: Any) -> tuple[np.ndarray, Result | None, s
 
             r = lp_round(instance)
         else:
-            raise InvalidInstanceError("start", start,
+            raise InvalidArgumentError("start", start,
                                        "must be 'greedy', 'lp-round' or an assignment")
         return np.asarray(r.assignment, dtype=np.int64), r, start
     if isinstance(start, Result):
         if start.assignment is None:
-            raise InvalidInstanceError("start", start.method, "the result has no assignment")
+            raise InvalidArgumentError("start", start.method, "the result has no assignment")
         # A Result passed in is used as a start only: its bound is not taken over.
         return (instance.check_assignment(start.assignment, field="start"), None,
                 f"a {start.method} result")
@@ -270,8 +270,8 @@ def _oblivious(instance: Instance, assignment: np.ndarray, *, strategy: str, max
     indptr, indices, data = instance.indptr, instance.indices, instance.data
     counts = instance.trajectory_counts
     tau = tie_tolerance(instance)
-    entry_row = np.repeat(np.arange(instance.n_candidates), np.diff(indptr))
-    entry_robot = instance.robot_of[entry_row]
+    entry_row = instance.entry_candidate
+    entry_robot = instance.entry_robot
     assignment = assignment.copy()
     chosen = offsets[:-1] + assignment
     top = _Top2(instance, chosen)
@@ -330,7 +330,7 @@ def _oblivious(instance: Instance, assignment: np.ndarray, *, strategy: str, max
 
 
 def local_search(instance: Instance, *, time_limit: float | None = None, start: Any = "greedy",
-                 strategy: str = "first", max_passes: int = DEFAULT_MAX_PASSES) -> Result:
+                 strategy: Strategy = "first", max_passes: int = DEFAULT_MAX_PASSES) -> Result:
     """Swap local search on f from ``start``: ``objective >= f(start)``.
 
     Parameters
@@ -466,7 +466,7 @@ def _non_oblivious(instance: Instance, assignment: np.ndarray, *, strategy: str,
 
 
 def non_oblivious_local_search(instance: Instance, *, time_limit: float | None = None,
-                               start: Any = "greedy", strategy: str = "first",
+                               start: Any = "greedy", strategy: Strategy = "first",
                                max_passes: int = DEFAULT_MAX_PASSES,
                                polish: bool = False) -> Result:
     """Filmus-Ward non-oblivious swap local search (potential g of the module docstring).
@@ -483,8 +483,7 @@ def non_oblivious_local_search(instance: Instance, *, time_limit: float | None =
     t0 = time.perf_counter()
     strategy = _check_strategy(strategy)
     max_passes = _check_passes(max_passes)
-    if not isinstance(polish, bool):
-        raise InvalidInstanceError("polish", polish, "must be true or false")
+    check_bool("polish", polish)
     assignment, start_result, label = _start(instance, start)
     f_start = evaluate(instance, assignment)
     deadline = None if time_limit is None else t0 + time_limit
@@ -511,10 +510,28 @@ def non_oblivious_local_search(instance: Instance, *, time_limit: float | None =
                    t0, message, stats, limit)
 
 
-METHODS = {
-    "local-search": ("local_search", "heuristic", "single-robot swaps on f from greedy (or any "
-                     "start) until none improves; >= its start"),
-    "non-oblivious-local-search": ("non_oblivious_local_search", "heuristic",
-                                   "Filmus-Ward swap search on an auxiliary potential; "
-                                   ">= (1-1/e) OPT at a local optimum"),
+_OPTIONS = {
+    "start": "'greedy', 'lp-round', an assignment (one trajectory index per robot) or a Result",
+    "strategy": "first: each robot in turn moves to its best trajectory; best: the single "
+                "best swap per pass",
+    "max_passes": "cap on scans of the neighbourhood (hitting it sets limit 'passes')",
 }
+_CHECKS = {"max_passes": _check_passes}
+
+METHODS = (
+    Method("local-search", local_search, "heuristic", Guarantee(
+        "objective >= f(start) (greedy's by default, so >= (OPT - k tau) / 2); at a swap-local "
+        "optimum objective >= (OPT - k tau) / 2 from any start",
+        "Fisher, Nemhauser and Wolsey 1978, doi:10.1007/BFb0121195", "1/2", half),
+        "improving single-robot swaps on f from greedy (or any start) until none is left",
+        option_help=_OPTIONS, option_checks=_CHECKS),
+    Method("non-oblivious-local-search", non_oblivious_local_search, "heuristic", Guarantee(
+        "objective >= (1 - 1/e) OPT - k tau when the search ends at a swap-local optimum of "
+        "the potential (limit None; the pass cap or a time limit voids it)",
+        "Filmus and Ward, STACS 2012, doi:10.4230/LIPIcs.STACS.2012.601", "1 - 1/e",
+        one_minus_inv_e),
+        "Filmus and Ward's swap search on an auxiliary potential, from greedy (or any start)",
+        option_help={**_OPTIONS, "polish": "finish with the oblivious search on f (which "
+                                           "can only raise f)"},
+        option_checks=_CHECKS),
+)

@@ -1,6 +1,6 @@
 """LP rounding with the 1 - 1/e guarantee: ``lp-round``.
 
-Solve the LP relaxation (:func:`mgc.solvers.exact.lp`), read its fractional solution s
+Solve the LP relaxation (:func:`mgc.solvers.lp.lp`), read its fractional solution s
 (``s_c >= 0``, ``sum_{c of robot j} s_c = 1``), and round it by the method of conditional
 expectations applied to *independent rounding* (robot j takes candidate c with probability
 s_c, independently of the other robots).
@@ -75,8 +75,11 @@ from typing import Any
 import numpy as np
 
 from mgc.instance import Instance
-from mgc.objective import concat_ranges, evaluate
+from mgc._csr import concat_ranges
+from mgc.objective import evaluate
 from mgc.result import Result, Status
+from mgc.solvers.highs import check_options
+from mgc.solvers.registry import Guarantee, Method, lp_factor
 
 __all__ = ["lp_round", "expected_value", "lp_value", "derandomize", "guarantee_factor",
            "ONE_MINUS_INV_E"]
@@ -94,12 +97,9 @@ def guarantee_factor(instance: Instance) -> float:
     The per-instance factor of the rounding theorem: ``Phi(s) >= factor * L(s)``; it is 1
     when no target is shared and at least 1 - 1/e always.
     """
-    positive = instance.data > 0
-    if not positive.any():
+    if not (instance.data > 0).any():
         return 1.0
-    entry_robot = np.repeat(instance.robot_of, np.diff(instance.indptr))[positive]
-    pairs = np.unique(instance.indices[positive].astype(np.int64) * instance.n_robots + entry_robot)
-    r = int(np.bincount(pairs // instance.n_robots).max())
+    r = int(instance.robots_per_target.max())
     return 1.0 - (1.0 - 1.0 / r) ** r
 
 
@@ -119,8 +119,8 @@ class _ByTarget:
         self.order = order
         self.t = t_all[order]
         self.q = q_all[order]
-        self.cand = np.repeat(np.arange(instance.n_candidates), np.diff(instance.indptr))[order]
-        self.robot = instance.robot_of[self.cand]
+        self.cand = instance.entry_candidate[order]
+        self.robot = instance.entry_robot[order]
         counts = np.bincount(self.t, minlength=n)
         self.tptr = np.zeros(n + 1, dtype=np.int64)
         np.cumsum(counts, out=self.tptr[1:])
@@ -187,9 +187,9 @@ def _survival(t: np.ndarray, robot: np.ndarray, p: np.ndarray) -> tuple[np.ndarr
 def _candidate_probabilities(instance: Instance, s: Any) -> np.ndarray:
     p = np.clip(np.asarray(s, dtype=np.float64).ravel(), 0.0, 1.0)
     if p.shape != (instance.n_candidates,):
-        from mgc.errors import InvalidInstanceError
+        from mgc.errors import InvalidArgumentError
 
-        raise InvalidInstanceError("s", p.shape, f"must have {instance.n_candidates} entries")
+        raise InvalidArgumentError("s", p.shape, f"must have {instance.n_candidates} entries")
     sums = np.add.reduceat(p, instance.offsets[:-1])
     counts = instance.trajectory_counts
     bad = sums <= 0
@@ -290,35 +290,36 @@ def lp_round(instance: Instance, *, time_limit: float | None = None,
 
     Guarantee (see the module docstring for the theorem and its references)::
 
-        objective >= Phi(s) >= (1 - (1 - 1/r)^r) * L(s) >= (1 - 1/e) * LP >= (1 - 1/e) * OPT
+        objective >= Phi(s) >= (1 - (1 - 1/r)^r) * L(s) >= (1 - (1 - 1/k)^k) * OPT
+                  >= (1 - 1/e) * OPT
 
-    with L(s) = LP up to HiGHS's tolerance (1e-7 relative). ``bound`` is the LP's certified
-    B(w) (``certificate`` = w), so ``objective / bound`` is a proven ratio, reported as
-    ``stats["certified_ratio"]``. Status ``approximate``; if the LP does not finish within
-    ``time_limit`` the greedy assignment is returned with status ``feasible``, limit
-    ``"time"`` and greedy's bound.
+    with L(s) = LP up to HiGHS's tolerance (1e-7 relative) and r <= k the most robots that
+    see one target. ``bound`` is the LP's certified B(w) (``certificate`` = w), so
+    ``objective / bound`` is a proven ratio, reported as ``stats["certified_ratio"]``.
+    Status ``approximate``; if the LP does not finish within ``time_limit`` the greedy
+    assignment is returned, still ``approximate`` (a heuristic's answer, ``>= OPT / 2``),
+    with ``limit`` naming the LP's limit and greedy's bound.
 
     ``lp_options`` are HiGHS options for the LP: ``"auto"`` (default) chooses the dual
     simplex or interior point from the instance's structure
-    (:func:`mgc.solvers.exact.choose_lp_options`); ``{}`` is HiGHS's own default (dual
+    (:func:`mgc.solvers.lp.choose_lp_options`); ``{}`` is HiGHS's own default (dual
     simplex), ``{"solver": "ipm"}`` interior point.
 
     Running time: the LP, then O(sum_i deg(i) robots(i) log) for the rounding.
     """
-    from mgc.solvers.exact import lp
-
-    from mgc.solvers.exact import resolve_lp_options
+    from mgc.solvers import lp as lp_module
 
     t0 = time.perf_counter()
-    options = resolve_lp_options(instance, lp_options, field="lp_options")
-    relax = lp(instance, time_limit=time_limit, options=options)
+    options = lp_module.resolve_lp_options(instance, lp_options, field="lp_options")
+    check_options(options, field="lp_options")
+    relax = lp_module.lp(instance, time_limit=time_limit, options=options)
     lp_seconds = time.perf_counter() - t0
     if relax.status is not Status.RELAXATION or relax.bound is None:
         from mgc.solvers.greedy import greedy
 
         g = greedy(instance)
         return Result(
-            method="lp-round", status=Status.FEASIBLE, objective=g.objective,
+            method="lp-round", status=Status.APPROXIMATE, objective=g.objective,
             assignment=g.assignment, bound=g.bound, seconds=time.perf_counter() - t0,
             message=f"the LP did not finish ({relax.message}); greedy's assignment returned",
             limit=relax.limit or "time", stats={"lp_status": relax.status.value,
@@ -360,7 +361,18 @@ def lp_round(instance: Instance, *, time_limit: float | None = None,
     )
 
 
-METHODS = {
-    "lp-round": ("lp_round", "heuristic", "LP relaxation rounded by conditional expectations; "
-                 ">= (1-1/e) LP, bound = certified LP"),
-}
+#: lp-round's guarantee (the theorem of the module docstring).
+GUARANTEE = Guarantee(
+    "objective >= (1 - (1 - 1/k)^k) LP >= (1 - (1 - 1/k)^k) OPT >= (1 - 1/e) OPT (LP up to "
+    "HiGHS's tolerance, 1e-7 relative); bound = the LP's certified B(w). If the LP is cut by "
+    "the time limit: greedy's answer, >= OPT / 2",
+    "Ageev and Sviridenko 2004, doi:10.1023/B:JOCO.0000038913.96607.c2; Calinescu, Chekuri, "
+    "Pal and Vondrak 2011, doi:10.1137/080733991", "1 - (1 - 1/k)^k", lp_factor)
+
+METHODS = (
+    Method("lp-round", lp_round, "heuristic", GUARANTEE,
+           "the LP rounded by conditional expectations (independent rounding, derandomised); "
+           "bound = the LP's certified B(w)",
+           option_help={"lp_options": "HiGHS options for the LP: 'auto' (by structure) or a "
+                                      "dict"}),
+)

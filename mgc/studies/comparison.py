@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import FormatError, InvalidArgumentError
 
 __all__ = ["compare", "CompareReport", "load_solutions", "Solutions", "DEFAULT_STORE",
            "CONSISTENCY_RTOL"]
@@ -73,7 +73,7 @@ _TAGS = {"opt": "optimal", "optimal": "optimal", "best": "best_known", "best_kno
 
 def _entry(raw: Any, where: str, path: Path) -> dict[str, Any] | None:
     if not isinstance(raw, Mapping):
-        raise InvalidInstanceError(where, raw, "must be a JSON object", source=str(path))
+        raise FormatError(where, raw, "must be a JSON object", source=str(path))
     source = raw.get("optimum") if isinstance(raw.get("optimum"), Mapping) else raw
     value = next((source[k] for k in ("value", "objective", "opt") if k in source), None)
     tag = next((source[k] for k in ("tag", "status") if k in source and str(source[k]) in _TAGS),
@@ -83,7 +83,7 @@ def _entry(raw: Any, where: str, path: Path) -> dict[str, Any] | None:
     bound = source.get("bound")
     for name, v in (("value", value), ("bound", bound)):
         if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
-            raise InvalidInstanceError(f"{where}.{name}", v, "must be a number", source=str(path))
+            raise FormatError(f"{where}.{name}", v, "must be a number", source=str(path))
     tag = _TAGS[str(tag)]
     if tag == "optimal" and bound is None:
         bound = value
@@ -98,9 +98,9 @@ def load_solutions(path: str | os.PathLike[str]) -> Solutions:
     try:
         doc = json.loads(path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise InvalidInstanceError("", str(path), f"not a JSON solutions file: {exc}", source=str(path)) from None
+        raise FormatError("", str(path), f"not a JSON solutions file: {exc}", source=str(path)) from None
     if not isinstance(doc, Mapping):
-        raise InvalidInstanceError("", str(path), "a solutions file holds a JSON object", source=str(path))
+        raise FormatError("", str(path), "a solutions file holds a JSON object", source=str(path))
     items = doc.get("instances", doc.get("solutions"))
     out = Solutions(path=path)
     if items is None:
@@ -111,7 +111,7 @@ def load_solutions(path: str | os.PathLike[str]) -> Solutions:
     elif isinstance(items, list):
         pairs = [(None, e) for e in items]
     else:
-        raise InvalidInstanceError("instances", items, "must be a list or an object", source=str(path))
+        raise FormatError("instances", items, "must be a list or an object", source=str(path))
     for i, (name, raw) in enumerate(pairs):
         entry = _entry(raw, f"instances[{name if name is not None else i}]", path)
         if entry is None:
@@ -157,7 +157,7 @@ def _parse_methods(methods: Sequence[str] | str) -> list[str]:
         methods = [m.strip() for m in methods.split(",")]
     methods = [m for m in methods if m]
     if not methods:
-        raise InvalidInstanceError("methods", methods, "name at least one method")
+        raise InvalidArgumentError("methods", methods, "name at least one method")
     for m in methods:
         method_info(m)  # an unknown method is a clear error listing the known ones
     return list(dict.fromkeys(methods))
@@ -165,22 +165,15 @@ def _parse_methods(methods: Sequence[str] | str) -> list[str]:
 
 def _check_options(options: Mapping[str, Mapping[str, Any]] | None,
                    methods: list[str]) -> dict[str, dict[str, Any]]:
-    """Refuse, before anything runs, options for methods not compared or not taken."""
-    import inspect
-
+    """Refuse, before anything runs, options for methods not compared, not taken or invalid
+    (the method's own record checks them, as :func:`mgc.solve` does)."""
     from mgc.solvers import method_info
 
     out: dict[str, dict[str, Any]] = {}
     for method, opts in (options or {}).items():
         if method not in methods:
-            raise InvalidInstanceError("options", method, f"is not one of the methods compared ({', '.join(methods)})")
-        params = inspect.signature(method_info(method).load()).parameters
-        takes = [p for p in params if p not in ("instance", "time_limit", "rng")]
-        for key in opts:
-            if key not in takes:
-                raise InvalidInstanceError(
-                    "options", f"{method}:{key}",
-                    f"method {method!r} takes {', '.join(takes) if takes else 'no options'}")
+            raise InvalidArgumentError("options", method, f"is not one of the methods compared ({', '.join(methods)})")
+        method_info(method).check_options(opts, field=f"options[{method!r}]")
         out[method] = dict(opts)
     return out
 
@@ -202,7 +195,7 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
 
     methods = _parse_methods(methods)
     if not files:
-        raise InvalidInstanceError("files", [], "name at least one instance file")
+        raise InvalidArgumentError("files", [], "name at least one instance file")
     options = _check_options(options, methods)
     fixed = load_solutions(solutions) if solutions is not None else None
     cache: dict[Path, Solutions | None] = {}

@@ -22,7 +22,8 @@ from collections.abc import Iterator
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from typing import Any, Callable
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
+from mgc.validation import check_int
 
 __all__ = ["InlineExecutor", "open_executor", "local_executor", "default_workers"]
 
@@ -62,14 +63,6 @@ def local_executor(workers: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
 
 
-def _check_workers(workers: Any) -> int | None:
-    if workers is None:
-        return None
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 0:
-        raise InvalidInstanceError("workers", workers, "must be an integer >= 0 (0: in this process)")
-    return workers
-
-
 @contextlib.contextmanager
 def open_executor(*, workers: int | None = None, scheduler: str | None = None,
                   scheduler_file: str | None = None, connect_timeout: float = 30.0,
@@ -81,12 +74,13 @@ def open_executor(*, workers: int | None = None, scheduler: str | None = None,
     keeps running. Otherwise ``workers`` local processes (default: the usable CPUs), or
     in-process execution for ``workers=0``.
     """
-    workers = _check_workers(workers)
+    if workers is not None:
+        workers = check_int("workers", workers, minimum=0)  # 0: in this process
     if scheduler is not None or scheduler_file is not None:
         if scheduler is not None and scheduler_file is not None:
-            raise InvalidInstanceError("scheduler", scheduler, "give an address or a scheduler file, not both")
+            raise InvalidArgumentError("scheduler", scheduler, "give an address or a scheduler file, not both")
         if scheduler is not None and "://" not in scheduler:
-            raise InvalidInstanceError("scheduler", scheduler, "must be an address like tcp://HOST:PORT")
+            raise InvalidArgumentError("scheduler", scheduler, "must be an address like tcp://HOST:PORT")
         if scheduler_file is not None and not os.path.exists(scheduler_file):
             raise FileNotFoundError(2, "No such file or directory", scheduler_file)
         from distributed import Client
@@ -95,7 +89,7 @@ def open_executor(*, workers: int | None = None, scheduler: str | None = None,
             client = Client(scheduler, scheduler_file=scheduler_file, timeout=connect_timeout,
                             set_as_default=False)
         except OSError as exc:
-            raise InvalidInstanceError("scheduler", scheduler or scheduler_file,
+            raise InvalidArgumentError("scheduler", scheduler or scheduler_file,
                                        f"cannot connect to the Dask scheduler: {exc}") from None
         try:
             slots = max(1, sum(client.nthreads().values()))

@@ -25,8 +25,6 @@ import hashlib
 import importlib
 import inspect
 import json
-import math
-import numbers
 import os
 import signal
 import socket
@@ -36,7 +34,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
+from mgc.validation import check_time_limit
 
 __all__ = ["Job", "TASKS", "resolve_task", "execute", "canonical_json", "input_key",
            "HARD_LIMIT_FACTOR", "HARD_LIMIT_GRACE", "JobTimeout"]
@@ -75,7 +74,7 @@ def input_key(value: Any) -> str:
     try:
         return "json:" + _sha(canonical_json(value))
     except (TypeError, ValueError) as exc:
-        raise InvalidInstanceError("input", type(value).__name__,
+        raise InvalidArgumentError("input", type(value).__name__,
                                    f"a job input must be an mgc.Instance or JSON data: {exc}") from None
 
 
@@ -83,22 +82,13 @@ def _json_mapping(fieldname: str, value: Any) -> dict[str, Any]:
     if value is None:
         return {}
     if not isinstance(value, Mapping):
-        raise InvalidInstanceError(fieldname, value, "must be a mapping")
+        raise InvalidArgumentError(fieldname, value, "must be a mapping")
     value = {str(k): v for k, v in value.items()}
     try:
         canonical_json(value)
     except (TypeError, ValueError) as exc:
-        raise InvalidInstanceError(fieldname, value, f"must be JSON-serialisable: {exc}") from None
+        raise InvalidArgumentError(fieldname, value, f"must be JSON-serialisable: {exc}") from None
     return value
-
-
-def _check_limit(value: Any) -> float | None:
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) \
-            or not math.isfinite(value) or value <= 0:
-        raise InvalidInstanceError("time_limit", value, "must be a finite number of seconds > 0")
-    return float(value)
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,13 +108,13 @@ class Job:
 
     def __post_init__(self) -> None:
         if not isinstance(self.task, str) or not self.task:
-            raise InvalidInstanceError("task", self.task, "must be a task name or 'module:function'")
+            raise InvalidArgumentError("task", self.task, "must be a task name or 'module:function'")
         if self.task not in TASKS and ":" not in self.task:
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 "task", self.task, f"unknown task; known: {', '.join(TASKS)} (or 'module:function')")
         object.__setattr__(self, "options", _json_mapping("options", self.options))
         object.__setattr__(self, "labels", _json_mapping("labels", self.labels))
-        object.__setattr__(self, "time_limit", _check_limit(self.time_limit))
+        object.__setattr__(self, "time_limit", check_time_limit(self.time_limit))
         if not self.version:
             from mgc import __version__
 
@@ -159,15 +149,15 @@ def resolve_task(task: str) -> Callable[..., Any]:
     spec = TASKS.get(task, task)
     module, sep, name = spec.partition(":")
     if not sep or not module or not name:
-        raise InvalidInstanceError("task", task, "must be a registered name or 'module:function'")
+        raise InvalidArgumentError("task", task, "must be a registered name or 'module:function'")
     try:
         obj: Any = importlib.import_module(module)
         for part in name.split("."):
             obj = getattr(obj, part)
     except (ImportError, AttributeError) as exc:
-        raise InvalidInstanceError("task", task, f"cannot be imported: {exc}") from None
+        raise InvalidArgumentError("task", task, f"cannot be imported: {exc}") from None
     if not callable(obj):
-        raise InvalidInstanceError("task", task, "is not callable")
+        raise InvalidArgumentError("task", task, "is not callable")
     return obj
 
 

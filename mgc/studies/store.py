@@ -42,7 +42,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 
 __all__ = ["Store", "SCHEMA_VERSION", "write_table", "tidy_row", "table_text"]
 
@@ -107,10 +107,10 @@ class Store:
                 "SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
         except sqlite3.DatabaseError as exc:
             self._db.close()
-            raise InvalidInstanceError("store", self.path, f"not a usable mgc study store: {exc}") from None
+            raise InvalidArgumentError("store", self.path, f"not a usable mgc study store: {exc}") from None
         if version is None or version[0] != str(SCHEMA_VERSION):
             self._db.close()
-            raise InvalidInstanceError("store", self.path,
+            raise InvalidArgumentError("store", self.path,
                                        f"schema version {version and version[0]!r}; this mgc "
                                        f"reads version {SCHEMA_VERSION}")
 
@@ -167,7 +167,7 @@ class Store:
         Returns the stored row.
         """
         if self.readonly:
-            raise InvalidInstanceError("store", self.path, "opened read-only")
+            raise InvalidArgumentError("store", self.path, "opened read-only")
         record = outcome.get("record")
         values = (
             job.key, job.task, job.input_key, job.method, job.options_json, job.time_limit,
@@ -267,7 +267,7 @@ def write_table(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike[str])
             import pyarrow as pa
             import pyarrow.parquet as pq
         except ImportError:
-            raise InvalidInstanceError("table", str(path),
+            raise InvalidArgumentError("table", str(path),
                                        "Parquet needs pyarrow, which is not installed; write .csv") from None
         cols = _columns(rows)
         table = pa.table({c: [r.get(c) for r in rows] for c in cols})

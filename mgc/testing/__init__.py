@@ -21,7 +21,7 @@ trajectory and no targets, and qualities towards 1.0.
 Arguments are validated when the strategy is built (not when it is first drawn from): a bad
 range raises :class:`InvalidStrategyArgument`, which is both a
 :class:`hypothesis.errors.InvalidArgument` and a :class:`ValueError`
-(:class:`mgc.errors.InvalidInstanceError`).
+(:class:`mgc.errors.InvalidArgumentError`).
 
 This module needs the ``hypothesis`` package (part of mgc's ``test`` extra).
 """

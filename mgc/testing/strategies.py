@@ -10,14 +10,14 @@ from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 from hypothesis.strategies import SearchStrategy
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError, InvalidInstanceError
 from mgc.instance import Instance
 
 __all__ = ["instances", "assignments", "instance_and_assignment", "qualities", "generated",
            "InvalidStrategyArgument"]
 
 
-class InvalidStrategyArgument(InvalidInstanceError, InvalidArgument):
+class InvalidStrategyArgument(InvalidArgumentError, InvalidArgument):
     """A bad argument to an :mod:`mgc.testing` strategy (raised when the strategy is built)."""
 
 
@@ -174,6 +174,6 @@ def generated(kind: str, *, seeds: Any = (0, 2**32 - 1), **params: Any) -> Searc
         generate(kind, seed=lo, **params)
     except InvalidStrategyArgument:
         raise
-    except InvalidInstanceError as exc:
+    except (InvalidArgumentError, InvalidInstanceError) as exc:
         raise _fail(exc.field, exc.value, exc.reason) from None
     return st.integers(lo, hi).map(lambda s: generate(kind, seed=s, **params))

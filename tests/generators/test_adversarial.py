@@ -13,7 +13,7 @@ import pytest
 
 import mgc
 from mgc.objective import coverage_of_candidates
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.generators import (disjoint_copies, lp_gap, shuffled, unweighted_trap,
                             weighted_trap)
 
@@ -162,6 +162,6 @@ def test_deterministic_bytes_with_shuffle():
     (lambda: disjoint_copies(lp_gap(2), 0), "copies"),
 ])
 def test_bad_parameters(call, field):
-    with pytest.raises(InvalidInstanceError) as info:
+    with pytest.raises(InvalidArgumentError) as info:
         call()
     assert info.value.field == field

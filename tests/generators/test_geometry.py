@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import mgc
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.generators import geometric
 from mgc.generators.geometry import cover, motion_primitives, scene
 
@@ -188,7 +188,7 @@ def test_sensing_quality_plugs_in():
 
 def test_sensing_quality_without_the_module_is_a_clear_error(monkeypatch):
     monkeypatch.setitem(sys.modules, "mgc.sensing.quality", None)
-    with pytest.raises(InvalidInstanceError, match="trajectory_qualities"):
+    with pytest.raises(InvalidArgumentError, match="trajectory_qualities"):
         geometric(2, 9, 10, quality="sensing:inverse-area", rng=0)
 
 
@@ -238,6 +238,6 @@ def test_sensing_quality_is_called_with_poses_and_nearby_targets(monkeypatch):
     (dict(k=2, m=9, n=5, decimals=99), "decimals"),
 ])
 def test_bad_parameters(kwargs, field):
-    with pytest.raises(InvalidInstanceError) as info:
+    with pytest.raises(InvalidArgumentError) as info:
         geometric(**kwargs, rng=0)
     assert info.value.field == field

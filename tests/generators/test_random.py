@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import mgc
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.generators import random_instance
 
 
@@ -99,6 +99,6 @@ def test_numpy_generator_records_no_seed_and_none_draws_one():
     (dict(k=2, m=2, n=3, rng="x"), "seed"),
 ])
 def test_bad_parameters(kwargs, field):
-    with pytest.raises(InvalidInstanceError) as info:
+    with pytest.raises(InvalidArgumentError) as info:
         random_instance(**kwargs)
     assert info.value.field == field

@@ -9,7 +9,7 @@ import sys
 import pytest
 
 import mgc
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.generators import KINDS, generate, get_kind, kinds
 
 
@@ -44,16 +44,16 @@ def test_generate_runs_each_kind_and_records_the_kind():
 
 
 def test_unknown_kind_lists_the_known_ones():
-    with pytest.raises(InvalidInstanceError, match="known: random, geometric"):
+    with pytest.raises(InvalidArgumentError, match="known: random, geometric"):
         get_kind("spiral")
-    with pytest.raises(InvalidInstanceError):
+    with pytest.raises(InvalidArgumentError):
         generate("spiral", seed=0)
 
 
 def test_unknown_and_missing_parameters():
-    with pytest.raises(InvalidInstanceError, match="not a parameter of 'lp-gap'"):
+    with pytest.raises(InvalidArgumentError, match="not a parameter of 'lp-gap'"):
         generate("lp-gap", seed=0, n=3)
-    with pytest.raises(InvalidInstanceError) as info:
+    with pytest.raises(InvalidArgumentError) as info:
         generate("random", seed=0, k=2, m=2)
     assert info.value.field == "n"
 

@@ -54,17 +54,17 @@ def test_trap_best_is_optimal_and_certified():
 
 
 def test_best_without_lp(monkeypatch):
-    import mgc.solvers.exact as exact
+    import mgc.solvers.lp as lp_module
     from mgc.generators import generate
 
     def no_lp(instance, *, time_limit=None, options=None):
         return mgc.Result(method="lp", status=mgc.Status.NO_SOLUTION, objective=None,
                           assignment=None, bound=None, message="kTimeLimit", limit="time")
 
-    monkeypatch.setattr(exact, "lp", no_lp)
+    monkeypatch.setattr(lp_module, "lp", no_lp)
     inst = generate("weighted-trap", eps=0.1, seed=0)
     r = mgc.solve(inst, method="best")
-    assert r.status is mgc.Status.FEASIBLE and r.limit == "time"
+    assert r.status is mgc.Status.APPROXIMATE and r.limit == "time"
     assert [c["method"] for c in r.stats["candidates"]] == [
         "greedy", "local-search", "non-oblivious-local-search+polish"]
     assert r.objective == pytest.approx(inst.meta["known"]["opt"])

@@ -9,6 +9,7 @@ from hypothesis import given, settings
 
 import mgc
 from mgc.result import OPTIMALITY_TOLERANCE
+from mgc.solvers.ilp import ilp
 from mgc.testing import instances
 
 TOL = 1e-7
@@ -110,12 +111,23 @@ def test_time_limit_keeps_incumbent_and_says_so():
 
 def test_ilp_rejects_bad_options():
     inst = mgc.Instance.from_covers([[{0: 1.0}]], n_targets=1)
-    with pytest.raises(mgc.InvalidInstanceError, match="formulation"):
+    with pytest.raises(mgc.InvalidArgumentError, match="formulation = 'nope'"):
         mgc.solve(inst, method="ilp", formulation="nope")
-    with pytest.raises(mgc.SolverError, match="no_such_option"):
-        mgc.solve(inst, method="ilp", options={"no_such_option": 1})
-    with pytest.raises(mgc.InvalidInstanceError, match="takes"):
+    with pytest.raises(mgc.InvalidArgumentError, match="formulation = 'nope'"):
+        ilp(inst, formulation="nope")  # the function checks it too, when called directly
+    # HiGHS rejecting the user's option is bad input, not a solver failure
+    for method in ("ilp", "lp"):
+        with pytest.raises(mgc.InvalidArgumentError, match="no_such_option"):
+            mgc.solve(inst, method=method, options={"no_such_option": 1})
+    with pytest.raises(mgc.InvalidArgumentError, match="lp_options.*no_such_option"):
+        mgc.solve(inst, method="lp-round", lp_options={"no_such_option": 1})
+    for method in ("ilp-cvxpy", "lp-cvxpy"):
+        with pytest.raises(mgc.InvalidArgumentError, match="options"):
+            mgc.solve(inst, method=method, options={"no_such_option": 1})
+    with pytest.raises(mgc.InvalidArgumentError, match="takes formulation, warm_start"):
         mgc.solve(inst, method="ilp", bogus=1)
+    with pytest.raises(mgc.InvalidArgumentError, match="fixing = 'no'"):
+        mgc.solve(inst, method="ilp", fixing="no")
 
 
 def test_default_gap_is_tightened():

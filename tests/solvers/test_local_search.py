@@ -162,8 +162,9 @@ def test_lp_round_start():
                                  {"start": [5]}])
 def test_bad_options(bad):
     inst = mgc.Instance.from_covers([[{0: 1.0}, {1: 1.0}]], n_targets=2)
-    with pytest.raises(mgc.InvalidInstanceError):
-        mgc.solve(inst, method="local-search", **bad)
+    for method in ("local-search", "non-oblivious-local-search"):
+        with pytest.raises(mgc.InvalidArgumentError, match=next(iter(bad))):
+            mgc.solve(inst, method=method, **bad)
 
 
 # ------------------------------------------------------------------ non-oblivious

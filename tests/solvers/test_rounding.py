@@ -170,7 +170,7 @@ def test_fractional_lp_is_rounded_well():
 
 def test_lp_not_finished_falls_back_to_greedy(monkeypatch):
     """Regression guard for issue 6: a limit keeps an assignment (greedy's), never fails."""
-    import mgc.solvers.exact as exact
+    import mgc.solvers.lp as lp_module
 
     inst = lp_gap_instance(2)
 
@@ -178,27 +178,28 @@ def test_lp_not_finished_falls_back_to_greedy(monkeypatch):
         return mgc.Result(method="lp", status=mgc.Status.NO_SOLUTION, objective=None,
                           assignment=None, bound=None, message="kTimeLimit", limit="time")
 
-    monkeypatch.setattr(exact, "lp", no_lp)
+    monkeypatch.setattr(lp_module, "lp", no_lp)
     r = lp_round(inst)
     g = mgc.solve(inst, method="greedy")
-    assert r.status is mgc.Status.FEASIBLE and r.limit == "time"
+    # a heuristic's answer stays approximate; the limit that cut the LP is recorded
+    assert r.status is mgc.Status.APPROXIMATE and r.limit == "time"
     assert r.assignment == g.assignment and r.bound == g.bound
 
 
 def test_bad_probability_vector():
     inst = lp_gap_instance(2)
-    with pytest.raises(mgc.InvalidInstanceError, match="s"):
+    with pytest.raises(mgc.InvalidArgumentError, match="s"):
         expected_value(inst, [0.5])
 
 
 def test_auto_lp_choice():
     from mgc.generators import generate
-    from mgc.solvers.exact import choose_lp_options
+    from mgc.solvers.lp import choose_lp_options
 
     geo = generate("geometric", k=8, m=9, n=50, seed=1)
     assert choose_lp_options(geo) == {}  # simplex on geometric structure
     assert choose_lp_options(lp_gap_instance(3)) == {"solver": "ipm"}
     r = mgc.solve(lp_gap_instance(3), method="lp-round")
     assert r.stats["lp_options"] == {"solver": "ipm"}
-    with pytest.raises(mgc.InvalidInstanceError, match="lp_options"):
+    with pytest.raises(mgc.InvalidArgumentError, match="lp_options"):
         mgc.solve(geo, method="lp-round", lp_options="fast")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import mgc
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.studies import jobs as jobs_mod
 from mgc.studies.jobs import Job, canonical_json, execute, input_key, resolve_task
 
@@ -49,20 +49,20 @@ def test_parameter_inputs_are_keyed_by_canonical_json():
 ])
 def test_bad_jobs_are_clear_errors(kwargs, field):
     args = {"task": "solve", "input": {"p": 1}, **kwargs}
-    with pytest.raises(InvalidInstanceError) as info:
+    with pytest.raises(InvalidArgumentError) as info:
         Job(args.pop("task"), args.pop("input"), **args)
     assert info.value.field == field
 
 
 def test_bad_input_is_a_clear_error():
-    with pytest.raises(InvalidInstanceError, match="JSON"):
+    with pytest.raises(InvalidArgumentError, match="JSON"):
         Job("solve", object())
 
 
 def test_resolve_task():
     assert resolve_task("solve").__name__ == "solve"
     assert resolve_task("math:sqrt")(4.0) == 2.0
-    with pytest.raises(InvalidInstanceError, match="cannot be imported"):
+    with pytest.raises(InvalidArgumentError, match="cannot be imported"):
         resolve_task("mgc.nowhere:f")
 
 
@@ -76,11 +76,11 @@ def test_execute_solve_record():
 
 
 @pytest.mark.parametrize("job, message", [
-    (Job("solve", _inst(), {"method": "nope"}), "InvalidInstanceError: method = 'nope'"),
+    (Job("solve", _inst(), {"method": "nope"}), "InvalidArgumentError: method = 'nope'"),
     (Job("math:sqrt", -1.0), "ValueError: math domain error"),
     (Job("math:sqrt", 4.0), "TypeError: task 'math:sqrt' returned float, not a dict"),
     (Job("json:loads", '{"x": NaN}'), "ValueError"),
-    (Job("mgc.nowhere:f", 1), "InvalidInstanceError"),
+    (Job("mgc.nowhere:f", 1), "InvalidArgumentError"),
 ])
 def test_execute_turns_failures_into_error_outcomes(job, message):
     out = execute(job)

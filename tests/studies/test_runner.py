@@ -90,9 +90,9 @@ def test_a_job_that_kills_its_worker_is_the_only_error(tmp_path, small_instances
 def test_bad_runner_arguments(small_instances):
     jobs = _solve_jobs(small_instances[:1], methods=("greedy",))
     with Store(":memory:") as store:
-        with pytest.raises(mgc.InvalidInstanceError, match="workers"):
+        with pytest.raises(mgc.InvalidArgumentError, match="workers"):
             run_jobs(jobs, store=store, workers=-1)
-        with pytest.raises(mgc.InvalidInstanceError, match="tcp://HOST:PORT"):
+        with pytest.raises(mgc.InvalidArgumentError, match="tcp://HOST:PORT"):
             run_jobs(jobs, store=store, scheduler="127.0.0.1:1")
 
 
@@ -127,7 +127,7 @@ def test_dask_cluster_gives_the_same_results_as_local(dask_cluster, small_instan
 def test_unreachable_scheduler_is_a_clear_error(small_instances):
     jobs = _solve_jobs(small_instances[:1], methods=("greedy",))
     with Store(":memory:") as store:
-        with pytest.raises(mgc.InvalidInstanceError, match="cannot connect"):
+        with pytest.raises(mgc.InvalidArgumentError, match="cannot connect"):
             from mgc.studies import executors
 
             with executors.open_executor(scheduler="tcp://127.0.0.1:9", connect_timeout=2):

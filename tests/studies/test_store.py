@@ -10,7 +10,7 @@ import sqlite3
 import pytest
 
 import mgc
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.studies.jobs import Job, execute
 from mgc.studies.store import SCHEMA_VERSION, Store, table_text, tidy_row, write_table
 
@@ -40,7 +40,7 @@ def test_schema_wal_and_roundtrip(tmp_path):
         db.close()
     with Store(path, readonly=True) as ro:
         assert ro.get(job.key)["record"]["objective"] == 1.5
-        with pytest.raises(InvalidInstanceError, match="read-only"):
+        with pytest.raises(InvalidArgumentError, match="read-only"):
             ro.put(job, execute(job), run_id="r2")
 
 
@@ -67,7 +67,7 @@ def test_rows_order_and_get_many(tmp_path):
 def test_not_a_store_is_a_clear_error(tmp_path):
     bad = tmp_path / "bad.sqlite"
     bad.write_bytes(b"this is not sqlite at all, not even close" * 100)
-    with pytest.raises(InvalidInstanceError, match="not a usable mgc study store"):
+    with pytest.raises(InvalidArgumentError, match="not a usable mgc study store"):
         Store(bad)
     with pytest.raises(FileNotFoundError):
         Store(tmp_path / "missing.sqlite", readonly=True)
@@ -80,7 +80,7 @@ def test_other_schema_version_is_refused(tmp_path):
     db.execute("UPDATE meta SET value='99' WHERE key='schema_version'")
     db.commit()
     db.close()
-    with pytest.raises(InvalidInstanceError, match="schema version '99'"):
+    with pytest.raises(InvalidArgumentError, match="schema version '99'"):
         Store(path)
 
 
@@ -111,7 +111,7 @@ def test_tidy_rows_and_csv(tmp_path):
 
 @pytest.mark.skipif(importlib.util.find_spec("pyarrow") is not None, reason="pyarrow is installed")
 def test_parquet_without_pyarrow_is_a_clear_error(tmp_path):
-    with pytest.raises(InvalidInstanceError, match="pyarrow"):
+    with pytest.raises(InvalidArgumentError, match="pyarrow"):
         write_table([{"a": 1}], tmp_path / "t.parquet")
 
 

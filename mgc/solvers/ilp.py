@@ -1,0 +1,371 @@
+"""The exact ILP: HiGHS after LP-guided reductions, and the same model through cvxpy.
+
+``ilp``
+    Solves a :mod:`~mgc.solvers.formulation` with HiGHS as a pipeline of named steps over
+    one state (:class:`_Run`):
+
+    1. :func:`_greedy_seed` -- greedy's assignment is the first incumbent and its bound the
+       first proven upper bound;
+    2. :func:`_lp_bound` -- the LP relaxation (:mod:`mgc.solvers.lp`): a certified bound
+       B(w), its duals w and the fractional s;
+    3. :func:`_support_incumbent` -- the MIP restricted to the LP's support (usually tiny),
+       for a strong incumbent;
+    4. :func:`_lagrangian_fixing` -- candidate c of robot j is removed when
+       ``B(w) - (max_x gain_j(x | w) - gain(c | w))`` is below the incumbent, since every
+       assignment using c is then worth less;
+    5. :func:`_final_mip` -- the MIP over what is left, seeded with the incumbent, unless the
+       incumbent already meets the bound;
+    6. :func:`_assemble` -- the :class:`~mgc.Result`.
+
+    Restricted instances are :class:`Restriction` objects that map assignments to the
+    restricted instance and back themselves (cvxpy's ``Reduction.apply`` / ``invert`` is the
+    model). Status ``optimal`` means proven to a relative gap ``(bound - objective) / max(1,
+    |objective|) <= 1e-9``; at a limit the result is ``feasible`` with the incumbent (never
+    worse than greedy's), the best bound and the limit named; a backend that finishes
+    without closing the gap (a numerical disagreement) gives ``approximate`` and says so.
+``ilp-cvxpy``
+    The whole model through cvxpy (HiGHS), no reductions and no MIP start: an independent
+    path to the same optimum.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from mgc.instance import Instance
+from mgc.objective import evaluate, marginal_gains, robot_best_gains
+from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
+from mgc.solvers.formulation import KINDS, Formulation, build
+from mgc.solvers.greedy import greedy
+from mgc.solvers.highs import BackendAnswer, check_options
+from mgc.solvers.lp import backend, choose_lp_options, relaxation
+from mgc.solvers.registry import Guarantee, Method, one
+from mgc.validation import check_choice
+
+__all__ = ["ilp", "ilp_cvxpy", "Restriction", "GUARANTEE"]
+
+#: The formulation an ILP solve uses (see :mod:`mgc.solvers.formulation`).
+FormulationKind = Literal["assignment", "threshold"]
+
+#: An LP value above this counts as "in the LP's support" for the support MIP.
+SUPPORT_THRESHOLD = 1e-6
+
+
+@dataclass(frozen=True)
+class Restriction:
+    """An instance with some candidates removed, which maps assignments back by itself.
+
+    :meth:`apply` builds it from a keep mask (through :meth:`mgc.Instance.restrict`);
+    :meth:`invert` maps an assignment of the restricted :attr:`instance` to the original's
+    trajectory indices, :meth:`forward` an assignment of the original (whose trajectories
+    are kept) to the restricted one. :meth:`identity` removes nothing.
+    """
+
+    original: Instance
+    instance: Instance
+    kept: tuple[np.ndarray, ...] | None = None
+
+    @classmethod
+    def identity(cls, instance: Instance) -> "Restriction":
+        return cls(instance, instance, None)
+
+    @classmethod
+    def apply(cls, instance: Instance, keep: np.ndarray) -> "Restriction":
+        sub, kept = instance.restrict(keep)
+        return cls(instance, sub, tuple(kept))
+
+    def invert(self, assignment: Any) -> np.ndarray:
+        """The original trajectory index of each robot's trajectory in ``assignment``."""
+        a = np.asarray(assignment, dtype=np.int64)
+        if self.kept is None:
+            return a
+        return np.array([self.kept[j][a[j]] for j in range(a.size)], dtype=np.int64)
+
+    def forward(self, assignment: Any) -> np.ndarray:
+        """The restricted index of each robot's (kept) original trajectory."""
+        a = np.asarray(assignment, dtype=np.int64)
+        if self.kept is None:
+            return a
+        return np.array([int(np.flatnonzero(self.kept[j] == a[j])[0]) for j in range(a.size)],
+                        dtype=np.int64)
+
+
+@dataclass
+class _MipAnswer:
+    """One MIP solve: the backend's answer, the model, and its assignment (original indices)."""
+
+    answer: BackendAnswer
+    form: Formulation
+    assignment: np.ndarray | None
+    notes: list[str]
+
+
+@dataclass
+class _Run:
+    """The state the pipeline's steps share."""
+
+    instance: Instance
+    backend: str
+    formulation: str
+    options: dict[str, Any] | None
+    time_limit: float | None
+    t0: float = field(default_factory=time.perf_counter)
+    seed: Result | None = None
+    best: np.ndarray | None = None
+    best_value: float = -np.inf
+    upper: list[float] = field(default_factory=list)     # proven upper bounds on OPT
+    phases: dict[str, Any] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+    lp: Result | None = None
+    work: Restriction | None = None                      # what the final MIP solves
+    excluded_bound: float = -np.inf                      # best bound of a removed candidate
+    mip: _MipAnswer | None = None
+
+    def remaining(self, share: float = 1.0) -> float | None:
+        if self.time_limit is None:
+            return None
+        return max(1e-3, share * (self.time_limit - (time.perf_counter() - self.t0)))
+
+    def offer(self, assignment: np.ndarray | None) -> None:
+        """Keep ``assignment`` (original indices) if it beats the incumbent."""
+        if assignment is None:
+            return
+        v = evaluate(self.instance, assignment)
+        if v > self.best_value:
+            self.best, self.best_value = assignment, v
+
+    def gap(self) -> float:
+        return relative_gap(self.best_value, min(self.upper))  # type: ignore[return-value]
+
+
+def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
+         start: np.ndarray | None) -> _MipAnswer:
+    """One MIP solve of ``restriction.instance``; ``start`` and the answer in original indices."""
+    t0 = time.perf_counter()
+
+    def left() -> float | None:  # of this solve's time_limit, counting the model's build
+        return None if time_limit is None else max(1e-3, time_limit - (time.perf_counter() - t0))
+
+    sub = restriction.instance
+    form = build(sub, run.formulation)
+    solve = backend(run.backend)
+    kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": run.options}
+    if start is not None:
+        kwargs["start"] = form.point_from(sub, restriction.forward(start))
+    ans: BackendAnswer = solve(form, **kwargs)
+    notes = []
+    if start is not None and _inconsistent(form, ans):
+        # Seen with HiGHS 1.16 on the threshold formulation: after a MIP start it can report
+        # the optimum's objective with the start's column values. Solve again without it.
+        kwargs.pop("start")
+        used = ans.build_seconds + ans.solve_seconds
+        kwargs["time_limit"] = left()
+        ans = solve(form, **kwargs)
+        ans.build_seconds += used
+        notes.append("HiGHS returned values inconsistent with its objective after the MIP "
+                     "start; solved again without it")
+    assignment = None
+    if ans.values is not None:
+        assignment = restriction.invert(form.assignment_from(sub, ans.values))
+    return _MipAnswer(ans, form, assignment, notes)
+
+
+def _inconsistent(form: Formulation, ans: BackendAnswer) -> bool:
+    """Do the solver's column values disagree with the objective it reports?"""
+    if ans.values is None or ans.objective is None:
+        return False
+    return abs(float(form.cost @ ans.values) - ans.objective) > 1e-9 * max(1.0, abs(ans.objective))
+
+
+# ---------------------------------------------------------------------------- the steps
+def _greedy_seed(run: _Run) -> None:
+    """Greedy's assignment is the first incumbent, its bound the first upper bound."""
+    run.seed = greedy(run.instance)
+    run.best, run.best_value = np.asarray(run.seed.assignment), run.seed.objective
+    run.upper.append(run.seed.bound)
+    run.phases["greedy_seconds"] = run.seed.seconds
+
+
+def _lp_bound(run: _Run) -> bool:
+    """The LP relaxation with half the time left; True when it gave a certified bound."""
+    run.lp = relaxation(run.instance, "highs", time_limit=run.remaining(0.5),
+                        options=choose_lp_options(run.instance))
+    run.phases["lp_seconds"] = run.lp.seconds
+    if run.lp.bound is None:
+        return False
+    run.upper.append(run.lp.bound)
+    return True
+
+
+def _support_incumbent(run: _Run) -> None:
+    """The MIP over the candidates in the LP's support, with a quarter of the time left."""
+    assert run.lp is not None
+    support = np.asarray(run.lp.stats["s"]) > SUPPORT_THRESHOLD
+    if support.sum() >= run.instance.n_candidates:
+        return
+    restriction = Restriction.apply(run.instance, support)
+    t1 = time.perf_counter()
+    found = _mip(run, restriction, time_limit=run.remaining(0.25), start=None)
+    run.phases["support_mip_seconds"] = time.perf_counter() - t1
+    run.phases["support_candidates"] = int(support.sum())
+    run.offer(found.assignment)
+
+
+def _lagrangian_fixing(run: _Run) -> None:
+    """Remove the candidates whose Lagrangian bound falls below the incumbent.
+
+    Forcing candidate c on robot j costs at most ``max_x gain_j(x | w) - gain(c | w)`` of the
+    bound B(w); a candidate whose bound falls below the incumbent is in no better assignment.
+    """
+    assert run.lp is not None and run.lp.bound is not None and run.best is not None
+    inst = run.instance
+    gains = marginal_gains(inst, run.lp.certificate)
+    cand_bound = run.lp.bound - (robot_best_gains(inst, gains)[inst.robot_of] - gains)
+    keep = cand_bound >= run.best_value - 1e-12 * max(1.0, abs(run.best_value))
+    keep[inst.candidates_of(run.best)] = True
+    if (~keep).any():
+        run.excluded_bound = float(cand_bound[~keep].max())
+        run.work = Restriction.apply(inst, keep)
+    run.phases["kept_candidates"] = int(keep.sum())
+
+
+def _final_mip(run: _Run, warm_start: bool) -> None:
+    """The MIP over the candidates left, seeded with the incumbent when the backend takes it."""
+    if run.gap() <= OPTIMALITY_TOLERANCE:
+        run.notes.append("the incumbent meets the LP bound: no branch and bound needed")
+        return
+    work = run.work or Restriction.identity(run.instance)
+    start = run.best if warm_start and run.backend == "highs" else None
+    t1 = time.perf_counter()
+    run.mip = _mip(run, work, time_limit=run.remaining(), start=start)
+    run.phases["mip_seconds"] = time.perf_counter() - t1
+    run.notes += run.mip.notes
+    run.offer(run.mip.assignment)
+    ans = run.mip.answer
+    mip_bound = ans.dual_bound
+    if ans.finished and mip_bound is None and run.backend == "cvxpy" and ans.objective is not None:
+        # cvxpy exposes no MIP dual bound; HiGHS was run to the 1e-9 relative gap.
+        mip_bound = ans.objective
+        run.notes.append("cvxpy reports no MIP dual bound: bound = HiGHS's objective, proven "
+                         "by HiGHS to mip_rel_gap 1e-9")
+    if mip_bound is not None:
+        run.upper.append(max(mip_bound, run.excluded_bound))
+
+
+def _assemble(run: _Run, method: str, fixing: bool) -> Result:
+    """The Result: incumbent, best proven bound, status by the rules of :mod:`mgc.result`."""
+    assert run.seed is not None and run.best is not None
+    bound = max(min(run.upper), run.best_value)
+    gap = relative_gap(run.best_value, bound)
+    limit = None
+    mip = run.mip.answer if run.mip is not None else None
+    if gap <= OPTIMALITY_TOLERANCE:
+        status = Status.OPTIMAL
+    else:
+        limit = (mip.limit if mip is not None and mip.limit else
+                 "time" if run.lp is not None and run.lp.limit else None)
+        if limit is not None:
+            status = Status.FEASIBLE
+        else:  # the backend finished, yet the bounds do not meet: not proven, not a limit
+            status = Status.APPROXIMATE
+            run.notes.append(f"the solver finished but the proven gap is {gap:.3g} > "
+                             f"{OPTIMALITY_TOLERANCE:g}: not proven optimal")
+    if mip is not None:
+        message = f"{mip.raw_status}: " + str(
+            mip.stats.get("highs_message", mip.stats.get("cvxpy_status", "")))
+    else:
+        message = "optimal: proven by the LP bound"
+    if run.best_value == run.seed.objective and mip is not None \
+            and tuple(run.best) == run.seed.assignment:
+        run.notes.append("greedy's assignment is the best found")
+    if run.notes:
+        message += "; " + "; ".join(run.notes)
+    stats: dict[str, Any] = {
+        "formulation": run.formulation, "fixing": fixing, **run.phases,
+        "greedy_objective": run.seed.objective, "greedy_bound": run.seed.bound,
+        "lp_bound": None if run.lp is None else run.lp.bound,
+    }
+    if run.mip is not None and mip is not None:
+        form = run.mip.form
+        stats.update({
+            "variables": form.n_vars, "rows": form.n_rows, "nonzeros": int(form.A.nnz),
+            "shared_targets": form.n_shared, "build_seconds": mip.build_seconds,
+            "solve_seconds": mip.solve_seconds, "solver_objective": mip.objective,
+            "solver_dual_bound": mip.dual_bound, **mip.stats,
+        })
+    return Result(method=method, status=status, objective=run.best_value,
+                  assignment=tuple(int(a) for a in run.best), bound=bound,
+                  seconds=time.perf_counter() - run.t0, message=message, limit=limit,
+                  stats=stats)
+
+
+def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: float | None,
+         formulation: str, warm_start: bool, fixing: bool,
+         options: dict[str, Any] | None) -> Result:
+    run = _Run(instance, backend_name, check_choice("formulation", formulation, KINDS), options,
+               time_limit)
+    check_options(options)  # HiGHS options, whichever path (cvxpy's MIP solver is HiGHS)
+    _greedy_seed(run)
+    if fixing and _lp_bound(run):
+        _support_incumbent(run)
+        _lagrangian_fixing(run)
+    _final_mip(run, warm_start)
+    return _assemble(run, method, fixing)
+
+
+def ilp(instance: Instance, *, time_limit: float | None = None,
+        formulation: FormulationKind = "assignment", warm_start: bool = True, fixing: bool = True,
+        options: dict[str, Any] | None = None) -> Result:
+    """Exact optimum with HiGHS (branch and cut), after LP-guided reductions.
+
+    Pipeline (``fixing=True``, the default; see the module docstring): greedy; the LP
+    relaxation, whose duals w certify ``OPT <= B(w)``; the MIP restricted to the LP's
+    support, for a strong incumbent I; Lagrangian fixing -- candidate c of robot j is
+    removed when ``B(w) - (max_x gain_j(x | w) - gain(c | w)) < I``; finally the MIP over
+    what is left, seeded with I. The bound reported is ``min(greedy's, B(w), max(MIP bound,
+    best bound of a removed candidate))``: each term is a proven upper bound on OPT.
+    ``fixing=False`` gives HiGHS the whole model at once.
+
+    Guarantee: ``objective <= OPT <= bound``; ``status == "optimal"`` iff the relative gap is
+    at most 1e-9. ``options`` go to HiGHS (e.g. ``{"mip_heuristic_effort": 0.1}``);
+    ``formulation`` is ``"assignment"`` (default; see the benchmark) or ``"threshold"``.
+    """
+    return _ilp(instance, "ilp", "highs", time_limit=time_limit, formulation=formulation,
+                warm_start=warm_start, fixing=fixing, options=options)
+
+
+def ilp_cvxpy(instance: Instance, *, time_limit: float | None = None,
+              formulation: FormulationKind = "assignment",
+              options: dict[str, Any] | None = None) -> Result:
+    """The whole ILP through cvxpy's HiGHS interface, no reductions and no MIP start: an
+    independent cross-check of ``ilp``."""
+    return _ilp(instance, "ilp-cvxpy", "cvxpy", time_limit=time_limit, formulation=formulation,
+                warm_start=False, fixing=False, options=options)
+
+
+#: An exact method's guarantee.
+GUARANTEE = Guarantee(
+    "objective = OPT when optimal (relative gap <= 1e-9); at a limit objective >= greedy's "
+    ">= OPT / 2 and bound >= OPT", "branch and cut (HiGHS: Huangfu and Hall 2018, "
+    "doi:10.1007/s12532-017-0130-5)", "1", one)
+
+_OPTIONS = {
+    "formulation": "the MIP model: assignment (y_ci <= s_c) or threshold (levels per target)",
+    "options": "HiGHS options, e.g. {'mip_heuristic_effort': 0.1}",
+}
+
+METHODS = (
+    Method("ilp", ilp, "exact", GUARANTEE,
+           "HiGHS after LP-guided reductions: certified LP bound, the MIP over the LP's support "
+           "for an incumbent, Lagrangian fixing of candidates that cannot beat it, then the MIP "
+           "seeded with the incumbent",
+           option_help={**_OPTIONS, "warm_start": "give HiGHS the incumbent as a MIP start",
+                        "fixing": "run the LP-guided reductions (False: the whole model at once)"}),
+    Method("ilp-cvxpy", ilp_cvxpy, "exact", GUARANTEE,
+           "the same model through cvxpy (HiGHS), without reductions: an independent "
+           "cross-check", option_help=_OPTIONS),
+)

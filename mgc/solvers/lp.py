@@ -1,0 +1,172 @@
+"""The LP relaxation of weighted MGC, on HiGHS and through cvxpy: a certified upper bound.
+
+``lp``
+    The LP relaxation of the assignment formulation (:mod:`~mgc.solvers.formulation`) with
+    HiGHS (dual simplex or interior point, chosen from the instance's structure by
+    :func:`choose_lp_options`).
+``lp-cvxpy``
+    The same LP through cvxpy with Clarabel (interior point): a cross-check.
+
+The result carries no assignment; its ``bound`` is B(w) of :func:`mgc.dual_bound` evaluated
+at the LP's duals w (clipped at 0) -- an upper bound valid whatever the solver's tolerances,
+equal to the LP optimum up to them -- and ``stats["s"]`` the fractional s_c. The LP optimum
+is at least OPT and at most OPT / (1 - (1 - 1/k)^k) <= OPT / (1 - 1/e) (Ageev and Sviridenko
+2004, doi:10.1023/B:JOCO.0000038913.96607.c2; see :mod:`mgc.solvers.rounding`).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from mgc.errors import InvalidArgumentError
+from mgc.instance import Instance
+from mgc.objective import dual_bound
+from mgc.result import Result, Status
+from mgc.solvers.formulation import Formulation, build
+from mgc.solvers.highs import BackendAnswer, solve_highs
+from mgc.solvers.registry import Guarantee, Method, lp_factor
+
+__all__ = ["lp", "lp_cvxpy", "relaxation", "lp_certificate", "choose_lp_options",
+           "resolve_lp_options", "backend", "AUTO_SIMPLEX_FROM", "GUARANTEE"]
+
+
+def backend(name: str):
+    """The solve function of backend ``name`` (``"highs"`` or ``"cvxpy"``)."""
+    if name == "highs":
+        return solve_highs
+    if name == "cvxpy":
+        from mgc.solvers.cvxpy_backend import solve_cvxpy
+
+        return solve_cvxpy
+    raise InvalidArgumentError("backend", name, "must be one of highs, cvxpy")
+
+
+def lp_certificate(instance: Instance, form: Formulation,
+                   row_duals: np.ndarray) -> tuple[float, np.ndarray]:
+    """The tighter of B(w) at w = (row duals of the coverage rows)^+ and at w = (-duals)^+.
+
+    Backends differ in their sign convention for duals of a maximisation; both candidates
+    are valid bounds (every w >= 0 is), so taking the smaller is safe.
+    """
+    n = instance.n_targets
+    d = np.asarray(row_duals)[form.cover_row_start: form.cover_row_start + form.n_shared]
+    best = None
+    for sign in (1.0, -1.0):
+        w = np.zeros(n)
+        w[form.cover_targets] = np.maximum(sign * d, 0.0)
+        b = dual_bound(instance, w)
+        if best is None or b < best[0]:
+            best = (b, w)
+    assert best is not None
+    return best
+
+
+#: Candidates per (shared target, robot) pair at or above which ``"auto"`` picks the simplex.
+AUTO_SIMPLEX_FROM = 2.0
+
+
+def choose_lp_options(instance: Instance) -> dict[str, Any]:
+    """HiGHS options for the LP of ``instance`` under ``options="auto"`` (the default).
+
+    Neither LP algorithm wins everywhere (``benchmarks/bench_lp.py``, HiGHS 1.16): the dual
+    simplex is 4.5-12x faster on the library's geometric instances (dense k50: 0.18 s against
+    2.1 s), interior point 9x to over 39x faster on random and adversarial ones (random k200-m10-n2000:
+    1.5 s against more than 60 s; lp-gap-k5: 0.18 s against 4.2 s). The statistic that
+    separates them on every library instance is the mean number of a robot's candidates
+    that see the same shared target: >= 2.7 on every geometric instance (a robot's nearby
+    trajectories all see a nearby target), <= 1.65 on every random and adversarial one.
+    ``auto`` uses the simplex when it is at least :data:`AUTO_SIMPLEX_FROM`, interior point
+    (``{"solver": "ipm"}``, with HiGHS's crossover, so the duals are basic and B(w) = LP)
+    otherwise; it picked the faster algorithm on every instance of the benchmark.
+    """
+    targets, _, per_pair = instance.target_robot_pairs
+    shared = instance.shared_targets[targets]
+    ratio = float(per_pair[shared].mean()) if shared.any() else float("inf")
+    return {} if ratio >= AUTO_SIMPLEX_FROM else {"solver": "ipm"}
+
+
+def resolve_lp_options(instance: Instance, options: Any, *, field: str = "options") -> dict[str, Any]:
+    """``"auto"`` -> :func:`choose_lp_options`; a dict -> a copy; None -> HiGHS's defaults."""
+    if options is None:
+        return {}
+    if isinstance(options, str):
+        if options == "auto":
+            return choose_lp_options(instance)
+    elif isinstance(options, dict):
+        return dict(options)
+    raise InvalidArgumentError(field, options, "must be 'auto' or a dict of HiGHS options")
+
+
+def relaxation(instance: Instance, backend_name: str, *, time_limit: float | None,
+               options: dict[str, Any] | None, method: str = "lp") -> Result:
+    """Solve the LP relaxation with ``backend_name``: the :class:`Result` of ``lp``.
+
+    Status ``relaxation`` with the certified bound, or ``no_solution`` with the ``limit``
+    that stopped the backend first.
+    """
+    t0 = time.perf_counter()
+    form = build(instance, "assignment")
+    ans: BackendAnswer = backend(backend_name)(form, integer=False, time_limit=time_limit,
+                                               options=options)
+    stats: dict[str, Any] = {
+        "variables": form.n_vars, "rows": form.n_rows, "nonzeros": int(form.A.nnz),
+        "build_seconds": ans.build_seconds, "solve_seconds": ans.solve_seconds,
+        "lp_objective": ans.objective, **ans.stats,
+    }
+    message = f"{ans.raw_status}: {ans.stats.get('highs_message', ans.stats.get('cvxpy_status', ''))}"
+    if not ans.finished or ans.values is None:
+        return Result(method=method, status=Status.NO_SOLUTION, objective=None, assignment=None,
+                      bound=None, seconds=time.perf_counter() - t0, message=message,
+                      limit=ans.limit, stats=stats)
+    stats["s"] = np.clip(ans.values[: form.n_s], 0.0, 1.0)
+    if form.n_shared == 0:
+        w = np.zeros(instance.n_targets)
+        bound = dual_bound(instance, w)
+    elif ans.row_duals is not None:
+        bound, w = lp_certificate(instance, form, ans.row_duals)
+    else:  # pragma: no cover - both backends return duals for an optimal LP
+        w, bound = None, float(ans.objective)
+    stats["certificate_excess"] = bound - float(ans.objective)
+    return Result(method=method, status=Status.RELAXATION, objective=None, assignment=None,
+                  bound=bound, seconds=time.perf_counter() - t0, message=message, stats=stats,
+                  certificate=w)
+
+
+def lp(instance: Instance, *, time_limit: float | None = None,
+       options: dict[str, Any] | str | None = "auto") -> Result:
+    """LP relaxation with HiGHS: ``bound >= LP >= OPT``, certified by the duals (see module).
+
+    ``options``: ``"auto"`` (default) picks dual simplex or interior point from the
+    instance's structure (:func:`choose_lp_options`); a dict is passed to HiGHS as is.
+    """
+    return relaxation(instance, "highs", time_limit=time_limit,
+                      options=resolve_lp_options(instance, options))
+
+
+def lp_cvxpy(instance: Instance, *, time_limit: float | None = None,
+             options: dict[str, Any] | None = None) -> Result:
+    """LP relaxation through cvxpy with Clarabel: a cross-check of ``lp``."""
+    return relaxation(instance, "cvxpy", time_limit=time_limit, options=options,
+                      method="lp-cvxpy")
+
+
+#: The LP's guarantee: a valid bound, and within 1 - (1 - 1/k)^k of the optimum.
+GUARANTEE = Guarantee(
+    "bound >= LP >= OPT (B(w) at the LP duals, certified); OPT >= (1 - (1 - 1/k)^k) LP "
+    ">= (1 - 1/e) LP, up to the LP solver's tolerance",
+    "Ageev and Sviridenko 2004, doi:10.1023/B:JOCO.0000038913.96607.c2 (tight: the lp-gap "
+    "family)", "1 - (1 - 1/k)^k", lp_factor)
+
+METHODS = (
+    Method("lp", lp, "relaxation", GUARANTEE,
+           "the LP relaxation on HiGHS (dual simplex or interior point, chosen by structure); "
+           "bound certified by the LP duals",
+           option_help={"options": "'auto' (choose the algorithm from the instance), a dict "
+                                   "of HiGHS options, or None (HiGHS's defaults)"}),
+    Method("lp-cvxpy", lp_cvxpy, "relaxation", GUARANTEE,
+           "the same LP through cvxpy with Clarabel, a cross-check",
+           option_help={"options": "Clarabel settings passed through cvxpy"}),
+)
