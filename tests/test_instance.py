@@ -150,3 +150,19 @@ def test_restrict_keeps_robots_and_maps_back():
         inst.restrict([True, True, True, False, False])
     with pytest.raises(InvalidArgumentError, match="shape"):
         inst.restrict([True])
+
+
+def test_cached_facts_match_a_direct_count():
+    # robot 0: {0: 1, 1: 0 (explicit zero)}, {2: 1}; robot 1: {0: 2}, {}; robot 2: {0: 1, 2: 1}
+    inst = mgc.Instance.from_covers([[{0: 1.0, 1: 0.0}, {2: 1.0}], [{0: 2.0}, {}],
+                                     [{0: 1.0, 2: 1.0}]], n_targets=3)
+    assert inst.entry_candidate.tolist() == [0, 0, 1, 2, 4, 4]
+    assert inst.entry_robot.tolist() == [0, 0, 0, 1, 2, 2]
+    targets, robots, counts = inst.target_robot_pairs
+    assert list(zip(targets.tolist(), robots.tolist(), counts.tolist())) == [
+        (0, 0, 1), (0, 1, 1), (0, 2, 1), (2, 0, 1), (2, 2, 1)]
+    assert inst.robots_per_target.tolist() == [3, 0, 2]   # the zero quality does not count
+    assert inst.shared_targets.tolist() == [True, False, True]
+    for arr in (inst.entry_candidate, inst.entry_robot, inst.robots_per_target,
+                inst.shared_targets, *inst.target_robot_pairs):
+        assert not arr.flags.writeable

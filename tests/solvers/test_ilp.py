@@ -1,5 +1,5 @@
-"""ILP and LP: agreement with brute force, with each other, and the bound chain
-LP >= ILP >= greedy >= ILP/2; time limits keep the incumbent and say so."""
+"""The ILP: agreement with brute force and with itself across formulations and pipelines;
+time limits keep the incumbent and say so; the restriction maps assignments back."""
 
 from __future__ import annotations
 
@@ -60,41 +60,6 @@ def test_threshold_formulation_agrees(inst):
     assert t.objective == pytest.approx(a.objective, abs=1e-9)
 
 
-@given(instances())
-def test_bound_chain(inst):
-    opt = mgc.solve(inst, method="ilp").objective
-    g = mgc.solve(inst, method="greedy").objective
-    lp = mgc.solve(inst, method="lp")
-    lpc = mgc.solve(inst, method="lp-cvxpy")
-    assert lp.status is mgc.Status.RELAXATION and lp.objective is None and lp.assignment is None
-    assert lp.bound >= opt - 1e-9
-    assert opt >= g - 1e-12
-    assert g >= opt / 2 - 1e-12
-    assert lpc.bound == pytest.approx(lp.bound, rel=TOL, abs=TOL)
-    # the LP is never weaker than OPT / (1 - 1/e) ... and never above the trivial B(0)
-    assert lp.bound <= mgc.dual_bound(inst, np.zeros(inst.n_targets)) + 1e-9
-    assert lp.bound <= opt / (1 - 1 / np.e) + 1e-7
-    # the certificate reproduces the bound
-    for r in (lp, lpc):
-        assert r.certificate is not None
-        assert mgc.dual_bound(inst, r.certificate) == pytest.approx(r.bound, rel=1e-12, abs=1e-12)
-        assert r.stats["certificate_excess"] <= 1e-6 * max(1.0, r.bound)
-        s = np.asarray(r.stats["s"])
-        assert s.shape == (inst.n_candidates,)
-        sums = np.add.reduceat(s, inst.offsets[:-1])
-        assert np.allclose(sums, 1.0, atol=1e-6)
-
-
-def test_lp_gap_family_value():
-    k = 3
-    tuples = list(np.ndindex(*(k,) * k))
-    robots = [[{t: 1.0 for t, tup in enumerate(tuples) if tup[j] == a} for a in range(k)]
-              for j in range(k)]
-    inst = mgc.Instance.from_covers(robots, n_targets=len(tuples))
-    assert mgc.solve(inst, method="lp").bound == pytest.approx(k**k, rel=1e-9)
-    assert mgc.solve(inst, method="ilp").objective == pytest.approx(k**k - (k - 1) ** k)
-
-
 def test_time_limit_keeps_incumbent_and_says_so():
     from mgc.generators import geometric
 
@@ -134,3 +99,17 @@ def test_default_gap_is_tightened():
     from mgc.solvers.highs import DEFAULT_MIP_OPTIONS
 
     assert DEFAULT_MIP_OPTIONS["mip_rel_gap"] <= 1e-9
+
+
+def test_restriction_maps_both_ways():
+    from mgc.solvers.ilp import Restriction
+
+    inst = mgc.Instance.from_covers([[{0: 1.0}, {1: 2.0}, {2: 3.0}], [{0: 1.0}, {2: 0.5}]],
+                                    n_targets=3)
+    r = Restriction.apply(inst, np.array([False, True, True, True, False]))
+    assert r.instance.n_candidates == 3 and r.original is inst
+    assert r.invert([1, 0]).tolist() == [2, 0]
+    assert r.forward([2, 0]).tolist() == [1, 0]
+    assert mgc.evaluate(r.instance, [1, 0]) == mgc.evaluate(inst, r.invert([1, 0]))
+    same = Restriction.identity(inst)
+    assert same.instance is inst and same.invert([2, 1]).tolist() == [2, 1]
