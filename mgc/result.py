@@ -11,8 +11,9 @@ status, which limit (``"time"``, ``"passes"``, ``"nodes"``, ...) cut the method'
 :func:`mgc.solve`; the registry's contract test checks every method against them):
 
 ``optimal``
-    proven optimal: a bound with ``bound - objective <= 1e-9 * max(1, |objective|)``
-    (:data:`OPTIMALITY_TOLERANCE`), by any method -- a heuristic whose own certified bound
+    proven optimal: a bound with ``bound - objective <= 1e-9 * max(|objective|, |bound|)``
+    (:data:`OPTIMALITY_TOLERANCE`; relative to the data, so it does not depend on the units of
+    the qualities), by any method -- a heuristic whose own certified bound
     meets its objective is reported optimal too.
 ``feasible``
     only for an *exact* method stopped by a limit before it proved optimality: ``objective``
@@ -123,13 +124,21 @@ def status_problems(result: "Result", kind: str) -> list[str]:
 
 
 def relative_gap(objective: float | None, bound: float | None) -> float | None:
-    """``(bound - objective) / max(1, |objective|)``, or None when either is missing.
+    """``(bound - objective)^+ / max(|objective|, |bound|)`` (0 when both are 0), or None when
+    either is missing.
 
-    The denominator ``max(1, |objective|)`` keeps the gap meaningful at objective 0.
+    Relative to the values themselves, so scaling every quality leaves it unchanged; it is at
+    most 1 for MGC's non-negative values (1 for objective 0 under a positive bound).
+
+    >>> relative_gap(2.0, 2.5), relative_gap(0.0, 0.0), relative_gap(2e-12, 2.5e-12)
+    (0.2, 0.0, 0.2)
     """
     if objective is None or bound is None:
         return None
-    return max(0.0, bound - objective) / max(1.0, abs(objective))
+    excess = bound - objective
+    if excess <= 0:
+        return 0.0
+    return excess / max(abs(objective), abs(bound))
 
 
 def _clean(value: Any) -> Any:
@@ -204,7 +213,8 @@ class Result:
 
     @property
     def gap(self) -> float | None:
-        """Relative gap ``(bound - objective) / max(1, |objective|)`` (None if either missing)."""
+        """Relative gap ``(bound - objective) / max(|objective|, |bound|)`` (None if either is
+        missing); see :func:`relative_gap`."""
         return relative_gap(self.objective, self.bound)
 
     @property

@@ -30,12 +30,13 @@ by a proof it can re-derive. The checks (names as in the :class:`Report`):
     (``passed is None``), not failed -- unless enumeration shows the bound is below the
     optimum, which fails.
 ``optimal``
-    for status ``optimal``: the gap ``(bound - objective) / max(1, |objective|)`` is at most
+    for status ``optimal``: the gap ``(bound - objective) / max(|objective|, |bound|)`` is at most
     :data:`mgc.result.OPTIMALITY_TOLERANCE`; with enumeration available, also that the
     objective is the optimum.
 
-Tolerance. ``a <= b`` is checked as ``a <= b * (1 + tol) + tol`` (``tol = 1e-9`` by default,
-as relative and absolute slack), which absorbs summation-order rounding but nothing else.
+Tolerance. ``a <= b`` is checked as ``a <= b + tol * max(|a|, |b|, W)`` (``tol = 1e-9`` by
+default, W the instance's total weight), which absorbs summation-order rounding but nothing
+else, at every scale of the data.
 
 ``Report.ok`` is True when no check failed; with ``strict=True`` a skipped check (a bound
 that could not be proven) also makes it False. ``Report.proven_bound`` is the smallest bound
@@ -136,9 +137,9 @@ class Report:
         return "\n".join(lines)
 
 
-def _le(a: float, b: float, tol: float) -> bool:
-    """a <= b up to relative and absolute slack tol."""
-    return a <= b + tol * max(1.0, abs(b))
+def _le(a: float, b: float, tol: float, scale: float) -> bool:
+    """a <= b up to the slack tol, relative to the values and the data's scale."""
+    return a <= b + tol * max(abs(a), abs(b), scale)
 
 
 def _num(v: float | None) -> str:
@@ -167,6 +168,7 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
     if not isinstance(result, Result):
         raise InvalidArgumentError("result", type(result).__name__, "must be an mgc.Result")
     tol = check_float("tol", tol, minimum=0.0)
+    scale = instance.total_weight
     from mgc.objective import dual_bound, evaluate
 
     checks: list[Check] = []
@@ -203,11 +205,11 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
             if result.objective is None:
                 checks.append(Check("objective", False, f"recomputed {_num(objective)}, reported none"))
             else:
-                same = abs(objective - result.objective) <= tol * max(1.0, abs(objective))
+                same = abs(objective - result.objective) <= tol * max(abs(objective), scale)
                 checks.append(Check("objective", same, f"recomputed {_num(objective)}, reported "
                                     f"{_num(result.objective)}"))
     if bound is not None and objective is not None:
-        checks.append(Check("bound >= objective", _le(objective, bound, tol),
+        checks.append(Check("bound >= objective", _le(objective, bound, tol, scale),
                             f"bound {_num(bound)}, objective {_num(objective)}"))
     elif bound is not None and not math.isfinite(bound):
         checks.append(Check("bound >= objective", False, f"bound {bound} is not finite"))
@@ -225,7 +227,7 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
                 checks.append(Check("certificate", None,
                                     f"B(w) = {_num(b_w)} proves OPT <= {_num(b_w)}; no bound reported"))
             else:
-                ok = _le(b_w, bound, tol)
+                ok = _le(b_w, bound, tol, scale)
                 detail = (f"B(w) = {_num(b_w)} <= bound {_num(bound)}: OPT <= bound is proven" if ok
                           else f"B(w) = {_num(b_w)} > bound {_num(bound)}: the certificate proves "
                           f"only OPT <= {_num(b_w)}")
@@ -238,7 +240,7 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
 
     def justified() -> tuple[float, str] | None:
         for value, source in proven:
-            if bound is not None and _le(value, bound, tol):
+            if bound is not None and _le(value, bound, tol, scale):
                 return value, source
         return None
 
@@ -271,7 +273,7 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
                                     f"bound {_num(bound)} is below the optimum {_num(optimum)}"))
         if hit is not None:
             checks.append(Check("bound proven", True, f"OPT <= {_num(hit[0])} <= bound, by {hit[1]}"))
-        elif objective is not None and not _le(objective, bound, tol):
+        elif objective is not None and not _le(objective, bound, tol, scale):
             checks.append(Check("bound proven", False, f"bound {_num(bound)} is below the "
                                 f"objective {_num(objective)} of a feasible assignment"))
         elif optimum is None:
@@ -292,7 +294,7 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
                 from mgc.solvers.brute_force import brute_force
 
                 optimum = brute_force(instance, max_assignments=enumerate_limit).objective
-            ok = objective >= optimum - tol * max(1.0, abs(optimum))
+            ok = objective >= optimum - tol * max(abs(optimum), scale)
             checks.append(Check("optimal (enumeration)", ok,
                                 f"objective {_num(objective)}, optimum {_num(optimum)} over "
                                 f"{n_assign} assignments"))

@@ -13,8 +13,11 @@ from mgc.result import load_result, relative_gap, save_result
 
 def test_gap_is_derived():
     r = mgc.Result("ilp", mgc.Status.FEASIBLE, objective=9.0, assignment=(0,), bound=10.0)
-    assert r.gap == pytest.approx(1 / 9)
-    assert relative_gap(0.0, 0.5) == 0.5  # denominator max(1, |objective|)
+    assert r.gap == pytest.approx(1 / 10)   # (bound - objective) / max(|objective|, |bound|)
+    assert relative_gap(0.0, 0.5) == 1.0 and relative_gap(0.0, 0.0) == 0.0
+    assert relative_gap(3.0, 2.0) == 0.0
+    for scale in (1e-12, 1.0, 1e12):  # the units of the qualities do not matter
+        assert relative_gap(9.0 * scale, 10.0 * scale) == pytest.approx(0.1, rel=1e-12)
     assert mgc.Result("lp", "relaxation", None, None, 3.0).gap is None
 
 

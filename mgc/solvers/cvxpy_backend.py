@@ -63,7 +63,8 @@ def solve_cvxpy(
         constraints.append(A[ub] @ v <= form.row_upper[ub])
     constraints += [v >= form.col_lower, v <= form.col_upper] if not integer else (
         [aux >= 0, aux <= 1] if n_aux else [])
-    problem = cp.Problem(cp.Maximize(form.cost @ v), constraints)
+    # Solved with cost / scale (see mgc.solvers.formulation); the numbers are mapped back below.
+    problem = cp.Problem(cp.Maximize((form.cost / form.scale) @ v), constraints)
     build = time.perf_counter() - t0
     opts: dict[str, Any] = {}
     if solver == "HIGHS":
@@ -94,8 +95,8 @@ def solve_cvxpy(
     row_duals = None
     if not integer and ub.any() and constraints[1].dual_value is not None:
         row_duals = np.zeros(form.n_rows)
-        row_duals[ub] = np.asarray(constraints[1].dual_value).ravel()
-    objective = None if problem.value is None else float(problem.value)
+        row_duals[ub] = form.scale * np.asarray(constraints[1].dual_value).ravel()
+    objective = None if problem.value is None else form.scale * float(problem.value)
     stats: dict[str, Any] = {"cvxpy_status": status, "cvxpy_solver": solver}
     ss = problem.solver_stats
     if ss is not None:

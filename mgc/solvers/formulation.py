@@ -26,6 +26,12 @@ are not removed, so solutions map back one to one.
 The model is ``max cost^T v  s.t.  row_lower <= A v <= row_upper,  col_lower <= v <=
 col_upper``, v = (s, aux), with ``A`` sparse (CSC), built in one pass from the CSR data, and
 handed to a backend in one call.
+
+Units. Backends solve with the costs divided by :attr:`Formulation.scale` (the power of two
+nearest to the largest quality, so the division is exact and the solver sees qualities near
+1) and multiply the objective, the dual bound and the row duals back: the solver's absolute
+tolerances then act relative to the data, and a result does not depend on the units of the
+qualities.
 """
 
 from __future__ import annotations
@@ -41,7 +47,7 @@ from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.objective import coverage
 
-__all__ = ["Formulation", "build", "KINDS"]
+__all__ = ["Formulation", "build", "cost_scale", "KINDS"]
 
 KINDS = ("assignment", "threshold")
 
@@ -69,6 +75,7 @@ class Formulation:
     cover_targets: np.ndarray
     aux_entry: np.ndarray  # assignment: the data position of each y; threshold: target of each z
     aux_level: np.ndarray  # threshold: the level l_a of each z (assignment: its quality)
+    scale: float = 1.0     # backends solve with cost / scale (a power of two; see the module)
 
     @property
     def n_vars(self) -> int:
@@ -205,4 +212,14 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
         integer=np.r_[np.ones(n_s, dtype=bool), np.zeros(n_aux, dtype=bool)],
         n_shared=int(shared_targets.size), cover_row_start=cover_row_start,
         cover_targets=shared_targets, aux_entry=aux_entry, aux_level=aux_level,
+        scale=cost_scale(instance),
     )
+
+
+def cost_scale(instance: Instance) -> float:
+    """The power of two nearest to the largest quality (1 without a positive one): the unit
+    the backends solve in."""
+    top = float(instance.data.max()) if instance.nnz else 0.0
+    if not top > 0:
+        return 1.0
+    return float(2.0 ** round(np.log2(top)))

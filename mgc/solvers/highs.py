@@ -146,7 +146,7 @@ def solve_highs(
     status = h.passModel(
         form.n_vars, form.n_rows, int(A.nnz), int(highspy.MatrixFormat.kColwise.value),
         int(highspy.ObjSense.kMaximize.value), 0.0,
-        form.cost, form.col_lower, form.col_upper,
+        form.cost / form.scale, form.col_lower, form.col_upper,
         np.where(np.isinf(form.row_lower), -highspy.kHighsInf, form.row_lower),
         np.where(np.isinf(form.row_upper), highspy.kHighsInf, form.row_upper),
         A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
@@ -174,10 +174,13 @@ def solve_highs(
     values = np.asarray(sol.col_value, dtype=np.float64) if sol.value_valid else None
     if values is not None and values.size != form.n_vars:
         values = None
-    row_duals = np.asarray(sol.row_dual, dtype=np.float64) if (not integer and sol.dual_valid) else None
-    objective = float(info.objective_function_value) if values is not None else None
+    # HiGHS solved with cost / scale (see mgc.solvers.formulation): map its numbers back.
+    scale = form.scale
+    row_duals = (scale * np.asarray(sol.row_dual, dtype=np.float64)
+                 if (not integer and sol.dual_valid) else None)
+    objective = scale * float(info.objective_function_value) if values is not None else None
     if integer:
-        bound = float(info.mip_dual_bound)
+        bound = scale * float(info.mip_dual_bound)
         dual_bound = bound if math.isfinite(bound) else None
         stats = {"nodes": int(info.mip_node_count), "mip_gap_highs": float(info.mip_gap)
                  if math.isfinite(info.mip_gap) else None}

@@ -19,8 +19,8 @@
 
     Restricted instances are :class:`Restriction` objects that map assignments to the
     restricted instance and back themselves (cvxpy's ``Reduction.apply`` / ``invert`` is the
-    model). Status ``optimal`` means proven to a relative gap ``(bound - objective) / max(1,
-    |objective|) <= 1e-9``; at a limit the result is ``feasible`` with the incumbent (never
+    model). Status ``optimal`` means proven to a relative gap ``(bound - objective) /
+    max(|objective|, |bound|) <= 1e-9``; at a limit the result is ``feasible`` with the incumbent (never
     worse than greedy's), the best bound and the limit named; a backend that finishes
     without closing the gap (a numerical disagreement) gives ``approximate`` and says so.
 ``ilp-cvxpy``
@@ -178,7 +178,8 @@ def _inconsistent(form: Formulation, ans: BackendAnswer) -> bool:
     """Do the solver's column values disagree with the objective it reports?"""
     if ans.values is None or ans.objective is None:
         return False
-    return abs(float(form.cost @ ans.values) - ans.objective) > 1e-9 * max(1.0, abs(ans.objective))
+    return abs(float(form.cost @ ans.values) - ans.objective) > 1e-9 * max(abs(ans.objective),
+                                                                            form.scale)
 
 
 # ---------------------------------------------------------------------------- the steps
@@ -225,7 +226,7 @@ def _lagrangian_fixing(run: _Run) -> None:
     inst = run.instance
     gains = marginal_gains(inst, run.lp.certificate)
     cand_bound = run.lp.bound - (robot_best_gains(inst, gains)[inst.robot_of] - gains)
-    keep = cand_bound >= run.best_value - 1e-12 * max(1.0, abs(run.best_value))
+    keep = cand_bound >= run.best_value - 1e-12 * abs(run.best_value)
     keep[inst.candidates_of(run.best)] = True
     if (~keep).any():
         run.excluded_bound = float(cand_bound[~keep].max())

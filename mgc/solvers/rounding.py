@@ -243,7 +243,7 @@ def derandomize(instance: Instance, p: Any, *, order: Any = None) -> tuple[np.nd
     bt = _ByTarget(instance)
     offsets = instance.offsets
     indptr, indices = instance.indptr, instance.indices
-    tol = 1e-12 * max(1.0, instance.total_weight)
+    tol = 1e-12 * instance.total_weight
     if order is None:
         order = range(k)
     log_a, zeros = _survival(bt.t, bt.robot, p[bt.cand])

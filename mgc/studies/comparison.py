@@ -231,7 +231,7 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
         label = inst.name or path.name
         lib_bound = known["bound"] if known is not None else None
         if lib_bound is not None and objectives and \
-                max(objectives) > lib_bound + CONSISTENCY_RTOL * max(1.0, abs(lib_bound)):
+                max(objectives) > lib_bound + CONSISTENCY_RTOL * abs(lib_bound):
             what = "proven optimum" if proven is not None else "proven bound"
             problems.append(f"{path}: objective {max(objectives):.10g} exceeds the {what} "
                             f"{lib_bound:.10g} of the solutions file")
@@ -239,7 +239,7 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
         for o in outs:
             rec = o.record or {}
             obj, bound = rec.get("objective"), rec.get("upper_bound")
-            if top is not None and bound is not None and bound < top - CONSISTENCY_RTOL * max(1.0, abs(top)):
+            if top is not None and bound is not None and bound < top - CONSISTENCY_RTOL * abs(top):
                 problems.append(f"{path}: {o.job.method} bound {bound:.10g} is below the objective "
                                 f"{top:.10g} another method found")
             rows.append({

@@ -45,6 +45,9 @@ def _fixed_instances() -> dict[str, mgc.Instance]:
         "one-robot": mgc.Instance.from_covers([[{0: 1.0}, {0: 2.0, 1: 0.5}, {2: 1.0}]],
                                               n_targets=3),
         "random": rnd,
+        "random x 1e-12": _scaled(rnd, 1e-12),  # the units of the qualities must not matter
+        "random x 1e12": _scaled(rnd, 1e12),
+        "lp-gap x 1e-12": _scaled(generate("lp-gap", k=3, seed=0), 1e-12),
         "integer": random_instance(3, 3, 6, density=0.6, quality="integer", scale=3, rng=5),
     }
 
