@@ -190,6 +190,7 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
     options; the other arguments go to :func:`mgc.studies.run_jobs`.
     """
     import mgc
+    from mgc.solvers import method_info
     from mgc.studies.jobs import Job
     from mgc.studies.runner import run_jobs
 
@@ -201,13 +202,16 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
     cache: dict[Path, Solutions | None] = {}
     instances = []
     jobs = []
+    # A method's version is part of the job's key: a method whose answers change (a plugin's
+    # new release, say) bumps it, and its stored results are computed again.
+    versions = {m: f"{mgc.__version__}+{m}.{method_info(m).version}" for m in methods}
     for f in files:
         path = Path(f)
         inst = mgc.load(path)
         instances.append((path, inst))
         for m in methods:
             jobs.append(Job("solve", inst, {"method": m, **dict(options.get(m, {}))},
-                            time_limit=time_limit,
+                            time_limit=time_limit, version=versions[m],
                             labels={"file": str(path), "instance": inst.name}))
     report = run_jobs(jobs, store=store, workers=workers, scheduler=scheduler,
                       scheduler_file=scheduler_file, retry_errors=retry_errors, progress=progress)

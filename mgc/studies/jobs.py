@@ -7,7 +7,10 @@ specific to solving MGC: a task is any importable function
 
     task(input, **options[, time_limit=...]) -> dict      (JSON-serialisable)
 
-and ``time_limit`` is passed only to tasks that take it.
+and ``time_limit`` is passed only to tasks that take it. A task reports a failure it caught
+itself (a solver backend that failed, say) by returning a record with ``"status": "error"``:
+the job is then an error (kept with its record, rerun by ``retry_errors``), like one that
+raised.
 
 Every job has a :attr:`Job.key`: the SHA-256 of the task, the input's key (an instance's
 :attr:`~mgc.Instance.content_hash`, or the SHA-256 of the canonical JSON of the parameters),
@@ -210,7 +213,10 @@ def execute(job: Job) -> dict[str, Any]:
         record = dict(record)
         canonical_json(record)
         out["record"] = record
-        out["ok"] = True
+        if record.get("status") == "error":  # the task caught its own failure
+            out["error"] = str(record.get("message") or "the task reported an error")
+        else:
+            out["ok"] = True
     except Exception as exc:  # a failing job is an error row, never a failed run
         out["error"] = f"{type(exc).__name__}: {exc}"
     out["seconds"] = time.perf_counter() - t0

@@ -11,7 +11,8 @@ Schema (``schema_version`` 1, kept in table ``meta``)::
         time_limit  REAL,
         version     TEXT NOT NULL,      -- mgc version that computed the row
         status      TEXT NOT NULL,      -- "ok" or "error"
-        record      TEXT,               -- the task's JSON record (status ok)
+        record      TEXT,               -- the task's JSON record (status ok; an error row
+                                        -- keeps the record of a task that reported its failure)
         error       TEXT,               -- "ExceptionType: message" (status error)
         labels      TEXT NOT NULL,      -- JSON labels of the job that computed the row
         seconds     REAL,               -- time inside the worker

@@ -3,7 +3,10 @@
 ``solve(instance, method=..., time_limit=..., **options)``
     :func:`mgc.solve`; the record is :meth:`mgc.Result.to_dict` without the certificate (and
     without stats lists longer than :data:`MAX_STAT_LIST`, such as the LP's fractional
-    solution), plus ``instance`` facts (content hash, name, sizes).
+    solution), plus ``instance`` facts (content hash, name, sizes). When the backend fails
+    (:class:`mgc.errors.SolverError`) the record is a Result of status ``error`` whose
+    ``message`` says how, so the study keeps the row (an error row, rerun by
+    ``retry_errors``) and goes on; bad arguments still raise.
 """
 
 from __future__ import annotations
@@ -26,8 +29,13 @@ def solve(instance: Any, *, method: str, time_limit: float | None = None,
           **options: Any) -> dict[str, Any]:
     """Solve ``instance`` with ``method``; the ``mgc-result`` dict plus instance facts."""
     import mgc
+    from mgc.errors import SolverError
 
-    result = mgc.solve(instance, method=method, time_limit=time_limit, **options)
+    try:
+        result = mgc.solve(instance, method=method, time_limit=time_limit, **options)
+    except SolverError as exc:
+        result = mgc.Result(method=method, status=mgc.Status.ERROR, objective=None,
+                            assignment=None, bound=None, message=f"SolverError: {exc}")
     record = result.to_dict(certificate=False)
     stats = record.get("stats") or {}
     dropped = [k for k, v in stats.items() if isinstance(v, list) and len(v) > MAX_STAT_LIST]

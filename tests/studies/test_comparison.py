@@ -138,3 +138,21 @@ def test_cli_method_options_reach_the_solver(instance_files, capsys):
                  "-j", "0", "--json", "--option", "brute-force:max_assignments=2"]) == 0
     row = json.loads(capsys.readouterr().out)["rows"][0]
     assert row["status"] == "error" and "ProblemTooLargeError" in row["error"]
+
+
+def test_a_methods_version_is_part_of_the_stored_key(tmp_path, monkeypatch):
+    from mgc.solvers import registry
+
+    monkeypatch.setattr(registry, "_REGISTERED", {})
+    _, path = _trap(tmp_path)
+
+    def second(instance):
+        return [1, 0]
+
+    with Store(":memory:") as store:
+        mgc.register_method("second", second, version="1")
+        assert compare([path], "second", store=store, workers=0).computed == 1
+        assert compare([path], "second", store=store, workers=0).from_store == 1
+        mgc.register_method("second", second, version="2", replace=True)
+        again = compare([path], "second", store=store, workers=0)
+        assert again.computed == 1 and again.rows[0]["objective"] == 2.0
