@@ -42,3 +42,18 @@ def test_python_example_runs(tmp_path, monkeypatch):
     exec(compile(code, "README.md", "exec"), namespace)
     assert namespace["g"].objective == 1.1 and namespace["opt"].objective == 2.0
     assert abs(namespace["g"].bound - 2.1) < 1e-12
+
+
+def test_methods_table_is_generated_from_the_registry():
+    import importlib.util
+
+    from mgc.solvers.registry import methods_table
+
+    block = re.search(r"<!-- methods:table -->\n(.*?)\n<!-- /methods:table -->", README, re.S)
+    assert block, "the README has no methods table block"
+    assert block.group(1) == methods_table(), (
+        "README's Methods table differs from the registry: run python benchmarks/update_readme.py")
+    spec = importlib.util.spec_from_file_location("update_readme", ROOT / "benchmarks" / "update_readme.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.update_methods(README) == README

@@ -445,13 +445,13 @@ def _cell(text: str) -> str:
 
 def methods_table(names: Iterable[str] | None = None) -> str:
     """The Markdown table of methods (the README's, and ``mgc methods --markdown``)."""
-    rows = ["| method | kind | what it does | guarantee (ratio) | options | time limit |",
-            "|---|---|---|---|---|---|"]
+    rows = ["| method | kind | what it does | guarantee | proven ratio | options | time limit |",
+            "|---|---|---|---|---|---|---|"]
     for name in (methods() if names is None else names):
         m = method_info(name)
         opts = ", ".join(f"`{o.name}`" + ("" if o.default is None else f" = `{o.default!r}`")
                          for o in m.options) or "-"
         rows.append(f"| `{m.name}` | {m.kind} | {_cell(m.summary)} | "
-                    f"{_cell(m.guarantee.statement)} ({_cell(m.guarantee.formula)}) | "
+                    f"{_cell(m.guarantee.statement)} | {_cell(m.guarantee.formula)} | "
                     f"{_cell(opts)} | {'yes' if m.takes_time_limit else 'no'} |")
     return "\n".join(rows)
