@@ -16,10 +16,14 @@ The pipeline is split so that simulation and sensing code can reuse the geometry
 Quality functions (``quality=``), all evaluated per pose sample and maximised over the
 samples at which the target is in the footprint:
 
-``"inverse-distance"``
+``"inverse-min-distance"`` (the default)
     ``1 / (d + c)`` with d the camera-to-target distance (3-D; the ground distance when the
-    altitude is 0). With ``c = 0`` this is the paper's 1 / (minimum distance along the
-    trajectory) (Fig. 4 of the paper).
+    altitude is 0), maximised over the samples: ``1 / (min distance in the footprint + c)``.
+    With ``c = 0`` this is the paper's 1 / (minimum distance along the trajectory) (Fig. 4 of
+    the paper), the footprint version of ``mgc.sensing.quality``'s kind of the same name.
+    ``"inverse-distance"`` is accepted as its former name (files generated before the
+    rename record it); it is *not* the sensing model's ``inverse-distance``, a time average,
+    which is ``"sensing:inverse-distance"`` here.
 ``"binary"``
     1 for every covered target (unweighted MGC: count the tracked targets).
 ``"linear"``
@@ -48,7 +52,6 @@ k = 1000, m = 25, n = 100000 (see benchmarks/results/generators.md).
 
 from __future__ import annotations
 
-import importlib
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -61,7 +64,7 @@ from mgc.instance import Instance, check_fits
 from mgc.validation import check_choice, check_float, check_int
 
 __all__ = ["geometric", "scene", "cover", "Scene", "MOTIONS", "TARGET_LAYOUTS",
-           "ROBOT_LAYOUTS", "QUALITIES", "motion_primitives"]
+           "ROBOT_LAYOUTS", "QUALITIES", "QUALITY_ALIASES", "motion_primitives"]
 
 NAME = "geometric"
 VERSION = 1
@@ -69,7 +72,10 @@ VERSION = 1
 MOTIONS = ("radial", "grid4", "offsets", "graph")
 TARGET_LAYOUTS = ("uniform", "clustered", "near-robots")
 ROBOT_LAYOUTS = ("uniform", "grid")
-QUALITIES = ("inverse-distance", "binary", "linear", "sensing:<kind>")
+QUALITIES = ("inverse-min-distance", "binary", "linear", "sensing:<kind>")
+
+#: Former names of qualities, still accepted (the instance's meta records the new name).
+QUALITY_ALIASES = {"inverse-distance": "inverse-min-distance"}
 
 _COMPASS = ("E", "NE", "N", "NW", "W", "SW", "S", "SE")
 
@@ -427,7 +433,7 @@ def cover(
     *,
     radius: float | None = None,
     fov: float | None = None,
-    quality: str = "inverse-distance",
+    quality: str = "inverse-min-distance",
     c: float = 0.0,
     decimals: int | None = None,
     name: str = "",
@@ -455,19 +461,20 @@ def cover(
         if not sensing_kind:
             raise InvalidArgumentError("quality", quality, "name a sensing quality: 'sensing:<kind>'")
     else:
-        quality = check_choice("quality", quality, QUALITIES[:-1] + ("sensing:<kind>",))
+        quality = check_choice("quality", QUALITY_ALIASES.get(quality, quality),
+                               QUALITIES[:-1] + ("sensing:<kind>",))
         if quality == "sensing:<kind>":
             raise InvalidArgumentError("quality", quality, "replace <kind> by a sensing quality kind")
     n = sc.n_targets
     n_cand = sc.poses.shape[0]
-    if quality == "inverse-distance" and c == 0 and n_cand and float(sc.poses[:, :, 2].min()) == 0:
+    if quality == "inverse-min-distance" and c == 0 and n_cand and float(sc.poses[:, :, 2].min()) == 0:
         raise InvalidArgumentError(
             "c", c, "quality 1/(d + c) is unbounded at d = 0: use c > 0 or an altitude > 0")
     cand, tgt, samp, h, rad = _footprint_pairs(sc, radius, fov)
     if sensing_kind is not None:
         cand, tgt, q = _sensing_qualities(sc, sensing_kind, cand, tgt)
     else:
-        if quality == "inverse-distance":
+        if quality == "inverse-min-distance":
             zz = sc.poses[cand, samp, 2]
             q = 1.0 / (np.sqrt(h * h + zz * zz) + c)
         elif quality == "binary":
@@ -486,15 +493,8 @@ def cover(
 
 def _sensing_qualities(sc: Scene, kind: str, cand: np.ndarray, tgt: np.ndarray):
     """Qualities from mgc.sensing for the footprint pairs, one robot at a time."""
-    try:
-        module = importlib.import_module("mgc.sensing.quality")
-        func = module.trajectory_qualities
-    except (ImportError, AttributeError):
-        raise InvalidArgumentError(
-            "quality", f"sensing:{kind}",
-            "needs mgc.sensing.quality.trajectory_qualities, which this installation of mgc "
-            "does not provide (yet); use a built-in quality: inverse-distance, binary, linear",
-        ) from None
+    from mgc.sensing.quality import trajectory_qualities as func
+
     cand, tgt = _unique_pairs(cand, tgt, sc.n_targets)
     static = sc.targets.shape[0] == 1 or not np.any(sc.targets[1:] != sc.targets[:1])
     out_c, out_t, out_q = [], [], []
@@ -578,7 +578,7 @@ def geometric(
     target_speed: float = 0.0,
     radius: float | None = None,
     fov: float | None = None,
-    quality: str = "inverse-distance",
+    quality: str = "inverse-min-distance",
     c: float = 0.0,
     decimals: int | None = None,
     rng: Any = None,
@@ -624,7 +624,8 @@ def geometric(
         Footprint radius (metres; default 2) or full field-of-view angle (degrees, radius
         ``z tan(fov / 2)``): at most one.
     quality : str
-        ``"inverse-distance"`` (``1 / (d + c)``), ``"binary"``, ``"linear"`` or
+        ``"inverse-min-distance"`` (``1 / (d + c)``, d the nearest distance in the footprint),
+        ``"binary"``, ``"linear"`` or
         ``"sensing:<kind>"``; see the module docstring.
     c : float
         The offset in ``1 / (d + c)`` (>= 0; > 0 when the altitude can be 0).
@@ -644,8 +645,9 @@ def geometric(
     if name is None:
         name = f"geometric-k{params['k']}-m{params['m']}-n{params['n']}" + (
             f"-s{seed}" if seed is not None else "")
-    params = {**params, "radius": radius, "fov": fov, "quality": quality, "c": c,
-              "decimals": decimals}
+    params = {**params, "radius": radius, "fov": fov,
+              "quality": QUALITY_ALIASES.get(quality, quality) if isinstance(quality, str)
+              else quality, "c": c, "decimals": decimals}
     # cover() validates the coverage parameters; record the normalised values.
     if radius is None and fov is None:
         params["radius"] = 2.0

@@ -109,7 +109,8 @@ KINDS: dict[str, Kind] = {
             Param("radius", "float", None, "footprint radius in metres (default 2)", optional=True),
             Param("fov", "float", None, "field of view in degrees (footprint z tan(fov/2)); "
                   "instead of --radius", optional=True),
-            Param("quality", "str", "inverse-distance", "inverse-distance (1/(d+c)), binary, "
+            Param("quality", "str", "inverse-min-distance", "inverse-min-distance (1/(d+c), d the "
+                  "nearest distance in the footprint; former name inverse-distance), binary, "
                   "linear, or sensing:KIND"),
             Param("c", "float", 0.0, "offset c in 1/(d + c)"),
             Param("decimals", "int", None, "round qualities to this many decimals", optional=True),

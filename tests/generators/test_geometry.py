@@ -14,7 +14,7 @@ from mgc.generators import geometric
 from mgc.generators.geometry import cover, motion_primitives, scene
 
 
-def naive_qualities(sc, *, radius=None, fov=None, quality="inverse-distance", c=0.0):
+def naive_qualities(sc, *, radius=None, fov=None, quality="inverse-min-distance", c=0.0):
     """Loop over candidates, samples and targets: the definition, written plainly."""
     n_cand, T = sc.poses.shape[:2]
     out = {}
@@ -28,7 +28,7 @@ def naive_qualities(sc, *, radius=None, fov=None, quality="inverse-distance", c=
                 r = radius if fov is None else pz * math.tan(math.radians(fov) / 2)
                 if h > r:
                     continue
-                if quality == "inverse-distance":
+                if quality == "inverse-min-distance":
                     q = 1.0 / (math.sqrt(h * h + pz * pz) + c)
                 elif quality == "binary":
                     q = 1.0
@@ -66,7 +66,7 @@ def test_coverage_matches_the_naive_definition(options):
     sc, _, _ = scene(4, m, 30, side=8.0, rng=5, **options)
     inst = cover(sc, **cov)
     want = naive_qualities(sc, radius=cov.get("radius", 2.0) if "fov" not in cov else None,
-                           fov=cov.get("fov"), quality=cov.get("quality", "inverse-distance"),
+                           fov=cov.get("fov"), quality=cov.get("quality", "inverse-min-distance"),
                            c=cov.get("c", 0.0))
     got = as_dict(inst)
     assert got.keys() == want.keys()
@@ -178,7 +178,6 @@ def test_stay_is_not_dominated():
 
 
 def test_sensing_quality_plugs_in():
-    pytest.importorskip("mgc.sensing.quality")
     ours = as_dict(geometric(6, 9, 60, radius=3.0, rng=8))
     theirs = as_dict(geometric(6, 9, 60, radius=3.0, rng=8, quality="sensing:inverse-min-distance"))
     assert theirs and set(theirs) <= set(ours)
@@ -186,10 +185,15 @@ def test_sensing_quality_plugs_in():
         assert q == pytest.approx(ours[key], rel=1e-9)
 
 
-def test_sensing_quality_without_the_module_is_a_clear_error(monkeypatch):
-    monkeypatch.setitem(sys.modules, "mgc.sensing.quality", None)
-    with pytest.raises(InvalidArgumentError, match="trajectory_qualities"):
-        geometric(2, 9, 10, quality="sensing:inverse-area", rng=0)
+def test_the_former_quality_name_is_an_alias_and_meta_records_the_new_one():
+    new = geometric(4, 9, 30, rng=2)
+    old = geometric(4, 9, 30, rng=2, quality="inverse-distance")
+    assert np.array_equal(old.data, new.data) and old.meta == new.meta
+    assert new.meta["parameters"]["quality"] == "inverse-min-distance"
+    # an old file's meta (which says "inverse-distance") still regenerates its qualities
+    params = {**new.meta["parameters"], "quality": "inverse-distance"}
+    again = mgc.generators.generate("geometric", seed=2, **params)
+    assert np.array_equal(again.data, new.data)
 
 
 def test_sensing_quality_is_called_with_poses_and_nearby_targets(monkeypatch):
