@@ -130,8 +130,8 @@ def relative_gap(objective: float | None, bound: float | None) -> float | None:
     Relative to the values themselves, so scaling every quality leaves it unchanged; it is at
     most 1 for MGC's non-negative values (1 for objective 0 under a positive bound).
 
-    >>> relative_gap(2.0, 2.5), relative_gap(0.0, 0.0), relative_gap(2e-12, 2.5e-12)
-    (0.2, 0.0, 0.2)
+    >>> relative_gap(1.0, 4.0), relative_gap(1e-12, 4e-12), relative_gap(0.0, 0.0)
+    (0.75, 0.75, 0.0)
     """
     if objective is None or bound is None:
         return None
