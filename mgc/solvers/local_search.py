@@ -374,7 +374,7 @@ def _insertion_gains(instance: Instance, chosen_mask: np.ndarray, j: int, beta: 
     a, b = int(indptr[lo]), int(indptr[hi])
     qt = indices[a:b].astype(np.int64)
     qv = data[a:b]
-    qrow = np.repeat(np.arange(hi - lo), np.diff(indptr[lo:hi + 1]))
+    qrow = instance.entry_candidate[a:b] - lo
     targets = np.unique(qt)
     csc = instance.qualities_csc
     lengths = csc.indptr[targets + 1] - csc.indptr[targets]
