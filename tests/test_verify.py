@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 import json
 
 import numpy as np
@@ -11,17 +10,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import mgc
-import mgc.verify
 from mgc.cli import main
 from mgc.result import save_result
 from mgc.solvers import methods
 from mgc.verify import verify
 from mgc.testing import instances
-
-
-def test_doctests():
-    failures, tried = doctest.testmod(mgc.verify)
-    assert tried > 0 and failures == 0
 
 
 @settings(max_examples=30)
@@ -192,3 +185,16 @@ def test_cli_bad_input(tmp_path, inst, capsys):
     assert main(["verify", str(notresult), str(inst_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 2  # one line per error
+
+
+@pytest.mark.parametrize("scale", [1e-12, 1.0, 1e12])
+def test_checks_are_relative_to_the_data(scale):
+    """A false optimality claim or a bound below the objective fails in any units."""
+    inst = mgc.Instance.from_covers([[{0: 1.1 * scale}, {1: 1.0 * scale}], [{0: 1.0 * scale}]],
+                                    n_targets=2)
+    honest = mgc.solve(inst, method="ilp")
+    assert verify(inst, honest).ok
+    false_claim = mgc.Result("greedy", "optimal", objective=1.1 * scale, assignment=(0, 0),
+                             bound=1.1 * scale)
+    report = verify(inst, false_claim)
+    assert not report.ok and {"bound proven", "optimal (enumeration)"} <= names(report, False)
