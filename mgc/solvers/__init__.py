@@ -50,7 +50,11 @@ def _as_result(instance: Instance, record: Method, out: Any) -> Result:
             assignment = instance.check_assignment(out.assignment)
         except InvalidArgumentError as exc:
             raise SolverError(f"method {record.name!r} returned an invalid assignment: {exc}") from None
-        return out.replace(objective=evaluate(instance, assignment))
+        objective = evaluate(instance, assignment)
+        if out.bound is not None and out.bound < objective - 1e-9 * abs(objective):
+            raise SolverError(f"method {record.name!r} reported bound {out.bound!r} below the "
+                              f"value {objective!r} of its own assignment")
+        return out.replace(objective=objective)
     if isinstance(out, (Sequence, np.ndarray)) and not isinstance(out, (str, bytes)):
         try:
             assignment = instance.check_assignment(out)

@@ -251,6 +251,8 @@ def test_a_callable_returning_a_result_is_rechecked():
     ([7, 0], "invalid assignment"), ("01", "returned a str"), (None, "returned a NoneType"),
     (mgc.Result(method="x", status="approximate", objective=1.0, assignment=None, bound=None),
      "without an assignment"),
+    (mgc.Result(method="x", status="approximate", objective=2.0, assignment=(1, 0), bound=1.9),
+     "bound 1.9 below the value 2.0"),
 ])
 def test_a_broken_method_is_a_solver_error(answer, words):
     with pytest.raises(mgc.SolverError, match=words):
