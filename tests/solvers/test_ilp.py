@@ -113,3 +113,23 @@ def test_restriction_maps_both_ways():
     assert mgc.evaluate(r.instance, [1, 0]) == mgc.evaluate(inst, r.invert([1, 0]))
     same = Restriction.identity(inst)
     assert same.instance is inst and same.invert([2, 1]).tolist() == [2, 1]
+
+
+def test_a_finished_solve_that_cannot_close_the_gap_is_approximate_not_a_limit(monkeypatch):
+    """A backend that says 'finished' with a dual bound above its incumbent: not proven, and
+    no limit was hit, so the answer is approximate (there is no 'gap' limit)."""
+    import mgc.solvers.ilp as ilp_module
+    from mgc.solvers.highs import BackendAnswer
+
+    inst = mgc.Instance.from_covers([[{0: 1.1}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
+
+    def finished_with_a_gap(form, *, integer, time_limit=None, options=None, start=None):
+        values = form.point_from(inst, np.array([0, 0]))
+        return BackendAnswer(raw_status="kOptimal", limit=None, finished=True, values=values,
+                             row_duals=None, objective=1.1, dual_bound=1.5, build_seconds=0.0,
+                             solve_seconds=0.0)
+
+    monkeypatch.setattr(ilp_module, "backend", lambda name: finished_with_a_gap)
+    r = mgc.solve(inst, method="ilp", fixing=False)
+    assert r.status is mgc.Status.APPROXIMATE and r.limit is None
+    assert "not proven optimal" in r.message and r.bound == pytest.approx(1.5)
