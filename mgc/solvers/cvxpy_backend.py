@@ -9,11 +9,12 @@ arXiv:2405.12762). cvxpy is imported only here, and only when such a method runs
 from __future__ import annotations
 
 import time
+import warnings
 from typing import Any
 
 import numpy as np
 
-from mgc.errors import SolverError
+from mgc.errors import InvalidArgumentError, SolverError
 from mgc.solvers.formulation import Formulation
 from mgc.solvers.highs import DEFAULT_MIP_OPTIONS, BackendAnswer, load_highspy
 
@@ -62,7 +63,8 @@ def solve_cvxpy(
         constraints.append(A[ub] @ v <= form.row_upper[ub])
     constraints += [v >= form.col_lower, v <= form.col_upper] if not integer else (
         [aux >= 0, aux <= 1] if n_aux else [])
-    problem = cp.Problem(cp.Maximize(form.cost @ v), constraints)
+    # Solved with cost / scale (see mgc.solvers.formulation); the numbers are mapped back below.
+    problem = cp.Problem(cp.Maximize((form.cost / form.scale) @ v), constraints)
     build = time.perf_counter() - t0
     opts: dict[str, Any] = {}
     if solver == "HIGHS":
@@ -75,9 +77,15 @@ def solve_cvxpy(
     opts.update(options or {})
     t1 = time.perf_counter()
     try:
-        problem.solve(solver=solver, **opts)
+        with warnings.catch_warnings():  # the status says "inaccurate"; no warning on top
+            warnings.filterwarnings("ignore", "Solution may be inaccurate", UserWarning)
+            problem.solve(solver=solver, **opts)
     except cp.error.SolverError as exc:
         raise SolverError(f"cvxpy/{solver} failed: {exc}") from None
+    except (TypeError, ValueError) as exc:
+        if not options:  # pragma: no cover - mgc's own settings are accepted
+            raise SolverError(f"cvxpy/{solver} failed: {exc}") from None
+        raise InvalidArgumentError("options", options, f"{solver} rejects them: {exc}") from None
     solve = time.perf_counter() - t1
     status = str(problem.status)
     if status not in CVXPY_STATUS:
@@ -87,8 +95,8 @@ def solve_cvxpy(
     row_duals = None
     if not integer and ub.any() and constraints[1].dual_value is not None:
         row_duals = np.zeros(form.n_rows)
-        row_duals[ub] = np.asarray(constraints[1].dual_value).ravel()
-    objective = None if problem.value is None else float(problem.value)
+        row_duals[ub] = form.scale * np.asarray(constraints[1].dual_value).ravel()
+    objective = None if problem.value is None else form.scale * float(problem.value)
     stats: dict[str, Any] = {"cvxpy_status": status, "cvxpy_solver": solver}
     ss = problem.solver_stats
     if ss is not None:

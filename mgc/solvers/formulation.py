@@ -26,6 +26,12 @@ are not removed, so solutions map back one to one.
 The model is ``max cost^T v  s.t.  row_lower <= A v <= row_upper,  col_lower <= v <=
 col_upper``, v = (s, aux), with ``A`` sparse (CSC), built in one pass from the CSR data, and
 handed to a backend in one call.
+
+Units. Backends solve with the costs divided by :attr:`Formulation.scale` (the power of two
+nearest to the largest quality, so the division is exact and the solver sees qualities near
+1) and multiply the objective, the dual bound and the row duals back: the solver's absolute
+tolerances then act relative to the data, and a result does not depend on the units of the
+qualities.
 """
 
 from __future__ import annotations
@@ -36,10 +42,12 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
+from mgc._csr import concat_ranges
+from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.objective import coverage
 
-__all__ = ["Formulation", "build", "KINDS"]
+__all__ = ["Formulation", "build", "cost_scale", "KINDS"]
 
 KINDS = ("assignment", "threshold")
 
@@ -67,6 +75,7 @@ class Formulation:
     cover_targets: np.ndarray
     aux_entry: np.ndarray  # assignment: the data position of each y; threshold: target of each z
     aux_level: np.ndarray  # threshold: the level l_a of each z (assignment: its quality)
+    scale: float = 1.0     # backends solve with cost / scale (a power of two; see the module)
 
     @property
     def n_vars(self) -> int:
@@ -92,7 +101,7 @@ class Formulation:
             # y = 1 on the best chosen candidate of each shared target (first one on ties).
             entries = self.aux_entry
             if entries.size:
-                row = np.searchsorted(instance.indptr, entries, side="right") - 1
+                row = instance.entry_candidate[entries]
                 is_chosen = np.zeros(instance.n_candidates, dtype=bool)
                 is_chosen[chosen] = True
                 cov = coverage(instance, assignment)
@@ -112,16 +121,8 @@ class Formulation:
 def _shared_mask(instance: Instance) -> np.ndarray:
     """Per stored entry: is its quality positive and its target seen (with a positive quality)
     by candidates of two or more robots? Also returns the per-target flag."""
-    n = instance.n_targets
-    entry_robot = np.repeat(instance.robot_of, np.diff(instance.indptr))
-    t = instance.indices
-    positive = instance.data > 0
-    lo = np.full(n, np.iinfo(np.int64).max)
-    hi = np.full(n, -1)
-    np.minimum.at(lo, t[positive], entry_robot[positive])
-    np.maximum.at(hi, t[positive], entry_robot[positive])
-    shared_target = hi > lo
-    return shared_target[t] & positive, shared_target
+    shared_target = instance.shared_targets
+    return shared_target[instance.indices] & (instance.data > 0), shared_target
 
 
 def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assignment", *,
@@ -132,10 +133,10 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
     quality gets its variables and rows): the plain textbook model, kept as a baseline.
     """
     if kind not in KINDS:
-        raise ValueError(f"unknown formulation {kind!r}; known: {', '.join(KINDS)}")
+        raise InvalidArgumentError("formulation", kind, f"must be one of {', '.join(KINDS)}")
     k, n_s = instance.n_robots, instance.n_candidates
-    indptr, t_of, q = instance.indptr, instance.indices, instance.data
-    row_of = np.repeat(np.arange(n_s), np.diff(indptr))
+    t_of, q = instance.indices, instance.data
+    row_of = instance.entry_candidate
     shared_entry, shared_target = _shared_mask(instance)
     if not reduce:
         shared_entry = instance.data > 0
@@ -187,8 +188,6 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
         last_of_level = np.repeat(tgt_end, np.diff(np.r_[-1, tgt_end]))
         last[:] = last_of_level
         span = last[level_id] - level_id + 1
-        from mgc.objective import concat_ranges
-
         rows_z = concat_ranges(level_id, span)
         cols_z = np.repeat(er, span)
         z = n_s + np.arange(n_aux)
@@ -213,4 +212,14 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
         integer=np.r_[np.ones(n_s, dtype=bool), np.zeros(n_aux, dtype=bool)],
         n_shared=int(shared_targets.size), cover_row_start=cover_row_start,
         cover_targets=shared_targets, aux_entry=aux_entry, aux_level=aux_level,
+        scale=cost_scale(instance),
     )
+
+
+def cost_scale(instance: Instance) -> float:
+    """The power of two nearest to the largest quality (1 without a positive one): the unit
+    the backends solve in."""
+    top = float(instance.data.max()) if instance.nnz else 0.0
+    if not top > 0:
+        return 1.0
+    return float(2.0 ** round(np.log2(top)))

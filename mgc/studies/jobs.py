@@ -7,7 +7,10 @@ specific to solving MGC: a task is any importable function
 
     task(input, **options[, time_limit=...]) -> dict      (JSON-serialisable)
 
-and ``time_limit`` is passed only to tasks that take it.
+and ``time_limit`` is passed only to tasks that take it. A task reports a failure it caught
+itself (a solver backend that failed, say) by returning a record with ``"status": "error"``:
+the job is then an error (kept with its record, rerun by ``retry_errors``), like one that
+raised.
 
 Every job has a :attr:`Job.key`: the SHA-256 of the task, the input's key (an instance's
 :attr:`~mgc.Instance.content_hash`, or the SHA-256 of the canonical JSON of the parameters),
@@ -25,8 +28,6 @@ import hashlib
 import importlib
 import inspect
 import json
-import math
-import numbers
 import os
 import signal
 import socket
@@ -36,7 +37,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
+from mgc.validation import check_time_limit
 
 __all__ = ["Job", "TASKS", "resolve_task", "execute", "canonical_json", "input_key",
            "HARD_LIMIT_FACTOR", "HARD_LIMIT_GRACE", "JobTimeout"]
@@ -75,7 +77,7 @@ def input_key(value: Any) -> str:
     try:
         return "json:" + _sha(canonical_json(value))
     except (TypeError, ValueError) as exc:
-        raise InvalidInstanceError("input", type(value).__name__,
+        raise InvalidArgumentError("input", type(value).__name__,
                                    f"a job input must be an mgc.Instance or JSON data: {exc}") from None
 
 
@@ -83,22 +85,13 @@ def _json_mapping(fieldname: str, value: Any) -> dict[str, Any]:
     if value is None:
         return {}
     if not isinstance(value, Mapping):
-        raise InvalidInstanceError(fieldname, value, "must be a mapping")
+        raise InvalidArgumentError(fieldname, value, "must be a mapping")
     value = {str(k): v for k, v in value.items()}
     try:
         canonical_json(value)
     except (TypeError, ValueError) as exc:
-        raise InvalidInstanceError(fieldname, value, f"must be JSON-serialisable: {exc}") from None
+        raise InvalidArgumentError(fieldname, value, f"must be JSON-serialisable: {exc}") from None
     return value
-
-
-def _check_limit(value: Any) -> float | None:
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) \
-            or not math.isfinite(value) or value <= 0:
-        raise InvalidInstanceError("time_limit", value, "must be a finite number of seconds > 0")
-    return float(value)
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,13 +111,13 @@ class Job:
 
     def __post_init__(self) -> None:
         if not isinstance(self.task, str) or not self.task:
-            raise InvalidInstanceError("task", self.task, "must be a task name or 'module:function'")
+            raise InvalidArgumentError("task", self.task, "must be a task name or 'module:function'")
         if self.task not in TASKS and ":" not in self.task:
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 "task", self.task, f"unknown task; known: {', '.join(TASKS)} (or 'module:function')")
         object.__setattr__(self, "options", _json_mapping("options", self.options))
         object.__setattr__(self, "labels", _json_mapping("labels", self.labels))
-        object.__setattr__(self, "time_limit", _check_limit(self.time_limit))
+        object.__setattr__(self, "time_limit", check_time_limit(self.time_limit))
         if not self.version:
             from mgc import __version__
 
@@ -159,15 +152,15 @@ def resolve_task(task: str) -> Callable[..., Any]:
     spec = TASKS.get(task, task)
     module, sep, name = spec.partition(":")
     if not sep or not module or not name:
-        raise InvalidInstanceError("task", task, "must be a registered name or 'module:function'")
+        raise InvalidArgumentError("task", task, "must be a registered name or 'module:function'")
     try:
         obj: Any = importlib.import_module(module)
         for part in name.split("."):
             obj = getattr(obj, part)
     except (ImportError, AttributeError) as exc:
-        raise InvalidInstanceError("task", task, f"cannot be imported: {exc}") from None
+        raise InvalidArgumentError("task", task, f"cannot be imported: {exc}") from None
     if not callable(obj):
-        raise InvalidInstanceError("task", task, "is not callable")
+        raise InvalidArgumentError("task", task, "is not callable")
     return obj
 
 
@@ -220,7 +213,10 @@ def execute(job: Job) -> dict[str, Any]:
         record = dict(record)
         canonical_json(record)
         out["record"] = record
-        out["ok"] = True
+        if record.get("status") == "error":  # the task caught its own failure
+            out["error"] = str(record.get("message") or "the task reported an error")
+        else:
+            out["ok"] = True
     except Exception as exc:  # a failing job is an error row, never a failed run
         out["error"] = f"{type(exc).__name__}: {exc}"
     out["seconds"] = time.perf_counter() - t0
