@@ -40,7 +40,7 @@ from mgc.sensing.camera import (DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera,
 from mgc.sensing.footprint import in_view, sees_ground
 
 __all__ = ["QualityFunction", "QUALITY_FUNCTIONS", "trajectory_qualities", "instant_qualities",
-           "quality_kinds"]
+           "qualities_in_view", "quality_kinds"]
 
 
 @dataclass(frozen=True)
@@ -170,15 +170,7 @@ def trajectory_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, *,
     array([[0.5  , 0.   ],
            [0.   , 0.447]])
     """
-    if not isinstance(kind, str) or kind not in QUALITY_FUNCTIONS:
-        raise InvalidInstanceError("kind", kind,
-                                   f"unknown quality kind; known: {', '.join(quality_kinds())}")
-    camera = DEFAULT_CAMERA if camera is None else camera
-    if not isinstance(camera, Camera):
-        raise InvalidInstanceError("camera", camera, "must be an mgc.sensing.Camera")
-    uncertainty = SECTION_VII_UNCERTAINTY if uncertainty is None else uncertainty
-    if not isinstance(uncertainty, Uncertainty):
-        raise InvalidInstanceError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
+    camera, uncertainty = _resolve(kind, camera, uncertainty)
     poses = check_poses(poses, "poses", ndim=3)
     c, T, _ = poses.shape
     if T < 1:
@@ -194,10 +186,65 @@ def trajectory_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, *,
                                    "the camera sees no ground (it points at or above the "
                                    "horizon; angles are in radians)")
     visible = in_view(camera, poses[:, :, None, :], tg[None])  # (c, T, n)
+    return _evaluate(kind, poses, tg, visible, camera, uncertainty, yaw_samples)
+
+
+def _resolve(kind: str, camera: Camera | None, uncertainty: Uncertainty | None
+             ) -> tuple[Camera, Uncertainty]:
+    if not isinstance(kind, str) or kind not in QUALITY_FUNCTIONS:
+        raise InvalidInstanceError("kind", kind,
+                                   f"unknown quality kind; known: {', '.join(quality_kinds())}")
+    camera = DEFAULT_CAMERA if camera is None else camera
+    if not isinstance(camera, Camera):
+        raise InvalidInstanceError("camera", camera, "must be an mgc.sensing.Camera")
+    uncertainty = SECTION_VII_UNCERTAINTY if uncertainty is None else uncertainty
+    if not isinstance(uncertainty, Uncertainty):
+        raise InvalidInstanceError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
+    return camera, uncertainty
+
+
+def _evaluate(kind: str, poses: np.ndarray, tg: np.ndarray, visible: np.ndarray,
+              camera: Camera, uncertainty: Uncertainty, yaw_samples: int) -> np.ndarray:
     distance = np.linalg.norm(tg[None] - poses[:, :, None, :3], axis=-1)
     ctx = _Context(poses, tg, visible, distance, camera, uncertainty, yaw_samples)
     out = np.asarray(QUALITY_FUNCTIONS[kind].compute(ctx), dtype=float)
     return np.ascontiguousarray(out)
+
+
+def qualities_in_view(kind: str, poses: np.ndarray, targets: np.ndarray, visible: np.ndarray,
+                      *, camera: Camera | None = None, uncertainty: Uncertainty | None = None,
+                      yaw_samples: int = DEFAULT_YAW_SAMPLES) -> np.ndarray:
+    """:func:`trajectory_qualities` for a footprint model other than the image rectangle.
+
+    ``visible`` ``(c, T, n)`` (bool) says which target is in view at which instant of which
+    trajectory -- e.g. a disc of radius ``z tan(fov / 2)`` under the robot, as in the
+    simulator (:mod:`mgc.sim.sensors`) -- and the registered ``kind`` aggregates over those
+    instants exactly as :func:`trajectory_qualities` does. ``poses`` ``(c, T, 6)`` with heights
+    ``> 0`` and ``targets`` ``(n, 2)`` or ``(T, n, 2)`` as there. Targets that ``visible``
+    marks out of view get nothing from that instant; ``"inverse-area"`` still needs the
+    target's nominal pixel inside the image (else quality 0).
+
+    >>> import numpy as np
+    >>> poses = np.array([[[0, 0, 2, 0, 0, 0], [3, 0, 2, 0, 0, 0]]], float)  # c=1, T=2
+    >>> seen = np.array([[[True], [True]]])
+    >>> qualities_in_view("inverse-min-distance", poses, [[3.0, 0.0]], seen).round(3)
+    array([[0.5]])
+    """
+    camera, uncertainty = _resolve(kind, camera, uncertainty)
+    poses = check_poses(poses, "poses", ndim=3)
+    c, T, _ = poses.shape
+    if T < 1:
+        raise InvalidInstanceError("poses", poses.shape, "need at least one instant (T >= 1)")
+    if np.any(poses[..., 2] <= 0):
+        raise InvalidInstanceError("poses", "height <= 0", "heights must be > 0")
+    tg = _check_targets(targets, T)
+    visible = np.asarray(visible)
+    if visible.dtype != bool or visible.shape != (c, T, tg.shape[1]):
+        raise InvalidInstanceError("visible", getattr(visible, "shape", visible),
+                                   f"must be a boolean array of shape {(c, T, tg.shape[1])}")
+    if c == 0 or tg.shape[1] == 0:
+        return np.zeros((c, tg.shape[1]))
+    return _evaluate(kind, poses, tg, visible, camera, uncertainty, yaw_samples)
 
 
 def instant_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, **kwargs: Any
