@@ -45,6 +45,7 @@ __all__ = ["Job", "TASKS", "resolve_task", "execute", "canonical_json", "input_k
 TASKS: dict[str, str] = {
     "solve": "mgc.studies.tasks:solve",
     "search": "mgc.studies.search:search_task",
+    "simulate": "mgc.sim.sweep:simulate_task",
 }
 
 #: A job with a time limit T is stopped by force (where the worker allows it, see

@@ -1,0 +1,69 @@
+"""A kinematic drone simulator: robots with downward cameras track moving ground targets, and
+any mgc planner chooses their trajectories every round (Section VI of Tokekar, Isler and
+Franchi, "Multi-Target Visual Tracking With Aerial Robots", IROS 2014,
+doi:10.1109/IROS.2014.6942986).
+
+One small component per role, each behind an abstract base so that parts swap freely (the
+Stone Soup design):
+
+:mod:`~mgc.sim.world`        :class:`World` -- the rectangle with reflecting walls
+:mod:`~mgc.sim.targets`      :class:`TargetMotion` -- the paper's model, constant velocity,
+                             correlated random walk
+:mod:`~mgc.sim.robots`       :class:`Primitives` (stay + headings, grid neighbours, altitude
+                             steps) and :class:`RobotMotion` (kinematic, acceleration-limited)
+:mod:`~mgc.sim.sensors`      :class:`Sensor` -- disc footprint or the camera's exact one,
+                             optional backprojection noise
+:mod:`~mgc.sim.estimators`   :class:`Estimator` -- moving average (window 5), Kalman
+:mod:`~mgc.sim.planners`     :func:`round_instance` and :class:`Planner` -- any
+                             :func:`mgc.solve` method, random, stay
+:mod:`~mgc.sim.metrics`      :class:`Metrics` and the trace CSV
+:mod:`~mgc.sim.simulation`   the loop: :func:`simulate`, :class:`Simulation`
+:mod:`~mgc.sim.sweep`        grids of trials on :mod:`mgc.studies` (``mgc sweep``)
+
+>>> from mgc.sim import simulate
+>>> res = simulate(robots=2, targets=10, rounds=3, seed=0)
+>>> len(res.rounds), res.summary["mean_tracked"] <= 10
+(3, True)
+"""
+
+from __future__ import annotations
+
+from mgc._lazy import lazy_exports
+
+_EXPORTS = {
+    "SimulationConfig": "mgc.sim.config",
+    "simulate": "mgc.sim.simulation",
+    "Simulation": "mgc.sim.simulation",
+    "SimulationResult": "mgc.sim.simulation",
+    "World": "mgc.sim.world",
+    "TargetMotion": "mgc.sim.targets",
+    "PaperMotion": "mgc.sim.targets",
+    "ConstantVelocity": "mgc.sim.targets",
+    "CorrelatedRandomWalk": "mgc.sim.targets",
+    "Primitives": "mgc.sim.robots",
+    "Radial": "mgc.sim.robots",
+    "Grid4": "mgc.sim.robots",
+    "AltitudeSteps": "mgc.sim.robots",
+    "RobotMotion": "mgc.sim.robots",
+    "Kinematic": "mgc.sim.robots",
+    "AccelerationLimited": "mgc.sim.robots",
+    "Sensor": "mgc.sim.sensors",
+    "DiscSensor": "mgc.sim.sensors",
+    "CameraSensor": "mgc.sim.sensors",
+    "BackprojectionNoise": "mgc.sim.sensors",
+    "Estimator": "mgc.sim.estimators",
+    "MovingAverage": "mgc.sim.estimators",
+    "KalmanCV": "mgc.sim.estimators",
+    "Tracks": "mgc.sim.estimators",
+    "Planner": "mgc.sim.planners",
+    "SolverPlanner": "mgc.sim.planners",
+    "RandomPlanner": "mgc.sim.planners",
+    "StayPlanner": "mgc.sim.planners",
+    "round_instance": "mgc.sim.planners",
+    "Metrics": "mgc.sim.metrics",
+}
+
+__all__ = list(_EXPORTS)
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
+

@@ -1,0 +1,212 @@
+"""Estimators: per-target filters that turn measurements into predictions for planning.
+
+Targets carry identities (Section III: a reference point the robots can identify), so an
+estimator keeps one filter per target id. At every sensing step it receives the
+measurements of the targets in view (:meth:`Estimator.update`); at a planning instant it
+reports the targets it still tracks (:meth:`Estimator.tracks`) as positions and velocities,
+from which :meth:`Tracks.predict` extrapolates the target along the round (constant velocity,
+reflected at the walls).
+
+A track is *lost* when its target has not been measured for more than ``timeout`` seconds:
+it is not reported, so the planner does not predict it, until the target is seen again, when
+its filter starts afresh (Section VI: "they cannot predict the future locations for a lost
+target, unless it appears again in the field-of-view of some robot").
+
+:class:`MovingAverage`
+    the paper's filter: the last ``window`` (5) measurements at 10 Hz; the velocity is their
+    mean finite difference ``(p_last - p_first) / (t_last - t_first)`` and the position at
+    time ``t`` is ``mean(p) + v (t - mean(t))`` (the window's centroid carried forward), 0
+    velocity from a single measurement.
+:class:`KalmanCV`
+    a constant-velocity Kalman filter per axis (state position and velocity, white-acceleration
+    process noise ``q`` m^2/s^3, measurement standard deviation ``r`` m), started at the first
+    measurement with velocity 0 and standard deviation ``v0`` m/s.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from mgc.sim.world import World
+from mgc.validation import check_float, check_int
+
+__all__ = ["Tracks", "Estimator", "MovingAverage", "KalmanCV", "ESTIMATORS"]
+
+
+@dataclass(frozen=True, eq=False)
+class Tracks:
+    """The tracks held at ``time``: target ``ids`` ``(h,)``, estimated ``positions`` and
+    ``velocities`` ``(h, 2)`` at that time."""
+
+    time: float
+    ids: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.ids.size
+
+    def predict(self, times: np.ndarray, world: World) -> np.ndarray:
+        """Predicted positions ``(T, h, 2)`` at ``times`` (constant velocity, reflected at the
+        walls of ``world``)."""
+        dt = np.asarray(times, dtype=float)[:, None, None] - self.time
+        xy, _ = world.reflect(self.positions[None] + dt * self.velocities[None])
+        return xy
+
+
+class Estimator(ABC):
+    """Per-target filters with lost-track handling; see the module docstring."""
+
+    name: str = ""
+
+    def __init__(self, timeout: float) -> None:
+        self.timeout = check_float("track_timeout", timeout, minimum=0.0)
+        self.reset(0)
+
+    def reset(self, n_targets: int) -> None:
+        """Forget everything; prepare filters for target ids ``0 .. n_targets - 1``."""
+        self.last = np.full(n_targets, -math.inf)  # time of the last measurement
+        self._reset(n_targets)
+
+    def held(self, t: float) -> np.ndarray:
+        """Whether each target's track is held at time ``t`` (measured within the timeout)."""
+        return t - self.last <= self.timeout + 1e-9
+
+    def update(self, t: float, ids: np.ndarray, positions: np.ndarray) -> None:
+        """Measurements ``positions`` ``(len(ids), 2)`` of targets ``ids`` at time ``t``."""
+        if ids.size == 0:
+            return
+        fresh = ids[~self.held(t)[ids]]  # lost (or never seen): start the filter afresh
+        if fresh.size:
+            self._restart(fresh)
+        self._update(t, ids, positions)
+        self.last[ids] = t
+
+    def tracks(self, t: float) -> Tracks:
+        """The tracks held at ``t`` with their estimates at ``t``."""
+        ids = np.flatnonzero(self.held(t))
+        p, v = self._estimate(t, ids)
+        return Tracks(float(t), ids, p, v)
+
+    @abstractmethod
+    def _reset(self, n: int) -> None: ...
+
+    @abstractmethod
+    def _restart(self, ids: np.ndarray) -> None: ...
+
+    @abstractmethod
+    def _update(self, t: float, ids: np.ndarray, positions: np.ndarray) -> None: ...
+
+    @abstractmethod
+    def _estimate(self, t: float, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def describe(self) -> dict:
+        return {"model": self.name, "track_timeout": self.timeout}
+
+
+class MovingAverage(Estimator):
+    """The moving-average filter of window ``window`` of Section VI."""
+
+    name = "moving-average"
+
+    def __init__(self, window: int = 5, *, timeout: float = 2.0) -> None:
+        self.window = check_int("window", window, minimum=1)
+        super().__init__(timeout)
+
+    def _reset(self, n):
+        self.times = np.zeros((n, self.window))
+        self.points = np.zeros((n, self.window, 2))
+        self.count = np.zeros(n, dtype=np.int64)
+
+    def _restart(self, ids):
+        self.count[ids] = 0
+
+    def _update(self, t, ids, positions):
+        # Shift the ring left, newest last (windows are short: a copy is cheapest).
+        self.times[ids, :-1] = self.times[ids, 1:]
+        self.points[ids, :-1] = self.points[ids, 1:]
+        self.times[ids, -1] = t
+        self.points[ids, -1] = positions
+        self.count[ids] = np.minimum(self.count[ids] + 1, self.window)
+
+    def _estimate(self, t, ids):
+        W = self.window
+        c = self.count[ids]
+        cols = np.arange(W)[None, :] >= (W - c)[:, None]  # the valid (newest c) entries
+        w = cols / np.maximum(c, 1)[:, None]
+        tm = (self.times[ids] * w).sum(axis=1)
+        pm = (self.points[ids] * w[..., None]).sum(axis=1)
+        first = W - np.maximum(c, 1)
+        rows = np.arange(ids.size)
+        span = self.times[ids, -1] - self.times[ids][rows, first]
+        dp = self.points[ids, -1] - self.points[ids][rows, first]
+        v = np.where((span > 0)[:, None], dp / np.where(span > 0, span, 1.0)[:, None], 0.0)
+        return pm + v * (t - tm)[:, None], v
+
+    def describe(self) -> dict:
+        return {**super().describe(), "window": self.window}
+
+
+class KalmanCV(Estimator):
+    """A constant-velocity Kalman filter per target and axis (see the module docstring)."""
+
+    name = "kalman"
+
+    def __init__(self, *, timeout: float = 2.0, q: float = 0.1, r: float = 0.05,
+                 v0: float = 1.0) -> None:
+        self.q = check_float("kalman q", q, minimum=0.0)
+        self.r = check_float("kalman r", r, minimum=0.0, strict_minimum=True)
+        self.v0 = check_float("kalman v0", v0, minimum=0.0)
+        super().__init__(timeout)
+
+    def _reset(self, n):
+        self.time = np.zeros(n)
+        self.x = np.zeros((n, 2, 2))  # [target, axis, (position, velocity)]
+        self.P = np.zeros((n, 2, 2))  # shared by both axes (same noise on each)
+        self.fresh = np.ones(n, dtype=bool)
+
+    def _restart(self, ids):
+        self.fresh[ids] = True
+
+    def _predicted(self, t: float, ids: np.ndarray):
+        dt = t - self.time[ids]
+        x = self.x[ids].copy()
+        x[..., 0] += dt[:, None] * x[..., 1]
+        P = self.P[ids]
+        p00, p01, p11 = P[:, 0, 0], P[:, 0, 1], P[:, 1, 1]
+        q = self.q
+        n00 = p00 + 2 * dt * p01 + dt * dt * p11 + q * dt ** 3 / 3
+        n01 = p01 + dt * p11 + q * dt ** 2 / 2
+        n11 = p11 + q * dt
+        return x, np.stack([np.stack([n00, n01], -1), np.stack([n01, n11], -1)], -2)
+
+    def _update(self, t, ids, positions):
+        new = self.fresh[ids]
+        start, old = ids[new], ids[~new]
+        self.x[start, :, 0] = positions[new]
+        self.x[start, :, 1] = 0.0
+        self.P[start] = np.diag([self.r ** 2, self.v0 ** 2])
+        if old.size:
+            x, P = self._predicted(t, old)
+            K = P[:, :, 0] / (P[:, 0, 0] + self.r ** 2)[:, None]  # gain (h, 2)
+            innov = positions[~new] - x[..., 0]  # (h, axis)
+            self.x[old] = x + K[:, None, :] * innov[..., None]
+            self.P[old] = P - K[:, :, None] * P[:, None, 0, :]
+        self.time[ids] = t
+        self.fresh[ids] = False
+
+    def _estimate(self, t, ids):
+        x, _ = self._predicted(t, ids)
+        return x[..., 0], x[..., 1]
+
+    def describe(self) -> dict:
+        return {**super().describe(), "q": self.q, "r": self.r, "v0": self.v0}
+
+
+#: Estimators by name (the ``estimator`` parameter of a simulation).
+ESTIMATORS = {MovingAverage.name: MovingAverage, KalmanCV.name: KalmanCV}

@@ -1,0 +1,156 @@
+"""Metrics of a trial, and its trace file.
+
+At every sensing step (:meth:`Metrics.step`), from the *true* positions:
+
+``tracked``
+    the number of targets inside some robot's footprint (Fig. 4(a) and 5 of the paper);
+``held``
+    the number of tracks the estimator holds (targets measured within its timeout);
+``quality``
+    the total quality ``Q(t) = sum_i max_j q_i(r_j, t)`` of Section III, with ``q`` the
+    quality kind of the simulation evaluated at that instant (for
+    ``"inverse-min-distance"``: one over the robot-target distance, 0 out of view) (1/m).
+
+Per round (:meth:`Metrics.round`): the means of those over the round's sensing steps (the
+initial step at t = 0 belongs to no round), ``quality_per_tracked`` (total quality over total
+tracked target-steps), the planned objective, the planner's bound, status and seconds, and
+``realised_objective``: the MGC objective of the trajectories flown, scored on the targets'
+true positions.
+
+:class:`Trace` writes one CSV row per entity per sensing step, columns
+``t,kind,id,x,y,z,footprint_radius,in_view`` (``footprint_radius`` empty for targets,
+``in_view`` empty for robots), to a temporary file renamed over the target at the end.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mgc.sim.planners import Plan
+from mgc.sim.sensors import Sensor, level_poses
+
+__all__ = ["Metrics", "Trace", "TRACE_COLUMNS"]
+
+TRACE_COLUMNS = ("t", "kind", "id", "x", "y", "z", "footprint_radius", "in_view")
+
+
+def _mean(a: np.ndarray) -> float:
+    return float(a.mean()) if a.size else 0.0
+
+
+class Metrics:
+    """Records a trial of ``rounds`` rounds of ``steps`` sensing steps (plus step 0)."""
+
+    def __init__(self, sensor: Sensor, quality: str, *, rounds: int, steps: int) -> None:
+        self.sensor = sensor
+        self.quality_kind = quality
+        self.steps = steps
+        size = rounds * steps + 1
+        self.t = np.zeros(size)
+        self.tracked = np.zeros(size, dtype=np.int64)
+        self.held = np.zeros(size, dtype=np.int64)
+        self.quality = np.zeros(size)
+        self.rounds: list[dict[str, Any]] = []
+
+    def in_view(self, n: int, i: np.ndarray) -> np.ndarray:
+        """The ``(n,)`` mask of targets in view, from the in-view pairs' targets ``i``."""
+        mask = np.zeros(n, dtype=bool)
+        mask[i] = True
+        return mask
+
+    def step(self, index: int, t: float, robots: np.ndarray, targets: np.ndarray,
+             pairs: tuple[np.ndarray, np.ndarray], held: int) -> None:
+        """Record sensing step ``index`` at time ``t`` (robots ``(k, 3)``, targets ``(n, 2)``,
+        the in-view ``pairs`` ``(j, i)`` and the number of tracks held)."""
+        j, i = pairs
+        seen, local = np.unique(i, return_inverse=True)
+        self.t[index] = t
+        self.tracked[index] = seen.size
+        self.held[index] = held
+        if seen.size:
+            k = robots.shape[0]
+            visible = np.zeros((k, 1, seen.size), dtype=bool)
+            visible[j, 0, local] = True
+            q = self.sensor.qualities(self.quality_kind, level_poses(robots)[:, None, :],
+                                      targets[seen][None], visible)
+            self.quality[index] = float(q.max(axis=0).sum())
+
+    def round(self, r: int, start: float, plan: Plan, realised: float, *,
+              candidates: int, planned_targets: int) -> dict[str, Any]:
+        """Close round ``r`` (which started at ``start`` s) and return its record."""
+        sl = slice(r * self.steps + 1, (r + 1) * self.steps + 1)
+        tracked = self.tracked[sl]
+        quality = self.quality[sl]
+        rec = {
+            "round": r, "start": start,
+            "tracked": _mean(tracked), "held": _mean(self.held[sl]), "quality": _mean(quality),
+            "quality_per_tracked": float(quality.sum() / tracked.sum()) if tracked.sum() else 0.0,
+            "planned_objective": plan.objective, "planned_bound": plan.bound,
+            "planner_status": plan.status, "planner_seconds": plan.seconds,
+            "realised_objective": realised, "candidates": candidates,
+            "planned_targets": planned_targets,
+        }
+        self.rounds.append(rec)
+        return rec
+
+    def summary(self, *, wall_seconds: float) -> dict[str, Any]:
+        """Means over every sensing step of every round, and the timings."""
+        sl = slice(1, None)
+        tracked, quality = self.tracked[sl], self.quality[sl]
+        return {
+            "mean_tracked": _mean(tracked), "mean_held": _mean(self.held[sl]),
+            "mean_quality": _mean(quality),
+            "mean_quality_per_tracked": float(quality.sum() / tracked.sum()) if tracked.sum() else 0.0,
+            "first_round_tracked": self.rounds[0]["tracked"] if self.rounds else 0.0,
+            "last_round_tracked": self.rounds[-1]["tracked"] if self.rounds else 0.0,
+            "mean_planned_objective": _mean(np.array([r["planned_objective"] for r in self.rounds])),
+            "mean_realised_objective": _mean(np.array([r["realised_objective"] for r in self.rounds])),
+            "simulated_seconds": float(self.t[-1]),
+            "wall_seconds": wall_seconds,
+            "planner_seconds": float(sum(r["planner_seconds"] for r in self.rounds)),
+        }
+
+
+class Trace:
+    """The trace CSV (see the module docstring); use as a context manager."""
+
+    def __init__(self, path: str | os.PathLike[str]) -> None:
+        self.path = Path(path)
+        folder = self.path.parent if str(self.path.parent) else Path(".")
+        fd, self._tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=folder)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(self._tmp, 0o666 & ~mask)  # mkstemp creates 0600; give the usual file mode
+        self._fh = os.fdopen(fd, "w", newline="")
+        self._fh.write(",".join(TRACE_COLUMNS) + "\n")
+
+    def write(self, t: float, robots: np.ndarray, radii: np.ndarray, targets: np.ndarray,
+              in_view: np.ndarray) -> None:
+        k, n = robots.shape[0], targets.shape[0]
+        if k:
+            rows = np.column_stack([np.full(k, t), np.arange(k), robots, radii])
+            np.savetxt(self._fh, rows, fmt="%.10g,robot,%d,%.10g,%.10g,%.10g,%.10g,")
+        if n:
+            rows = np.column_stack([np.full(n, t), np.arange(n), targets, in_view])
+            np.savetxt(self._fh, rows, fmt="%.10g,target,%d,%.10g,%.10g,0,,%d")
+
+    def close(self, *, keep: bool = True) -> None:
+        self._fh.close()
+        if keep:
+            os.replace(self._tmp, self.path)
+        else:
+            try:
+                os.unlink(self._tmp)
+            except FileNotFoundError:
+                pass
+
+    def __enter__(self) -> "Trace":
+        return self
+
+    def __exit__(self, exc_type, *exc: Any) -> None:
+        self.close(keep=exc_type is None)

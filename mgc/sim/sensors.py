@@ -1,0 +1,200 @@
+"""Sensors: which targets a robot's downward camera sees, what it measures, and how well.
+
+A robot at ``(x, y, z)`` flies level with its camera looking straight down (yaw 0: a
+quadrotor need not turn to change direction). A :class:`Sensor` answers
+
+* :meth:`~Sensor.visible`: whether ground points are in view of poses (the footprint test);
+* :meth:`~Sensor.pairs`: every (robot, target) pair in view at one instant, pruned first by
+  the footprint's radius (:mod:`mgc.sim._pairs`, a k-d tree when there are many);
+* :meth:`~Sensor.qualities`: the ``(c, n)`` qualities of trajectories for a quality *kind* of
+  :mod:`mgc.sensing.quality` (``"inverse-min-distance"`` is the paper's Fig. 4 weight), with
+  this sensor's footprint deciding what is in view
+  (:func:`mgc.sensing.quality.qualities_in_view`);
+* :meth:`~Sensor.measure`: one position measurement per target in view, from the nearest
+  robot seeing it, exact or perturbed by a :class:`BackprojectionNoise`.
+
+:class:`DiscSensor`
+    the footprint is the disc of radius ``z tan(fov / 2)`` under the robot (the paper's
+    simulation; ``fov`` 60 degrees gives 2.02 m at 3.5 m, and the paper's experiment found
+    sqrt(2) m at 2.5 m, i.e. 59 degrees).
+:class:`CameraSensor`
+    the exact footprint of :mod:`mgc.sensing`: the image rectangle of a pinhole
+    :class:`~mgc.sensing.camera.Camera` projected on the ground
+    (:func:`mgc.sensing.footprint.in_view`); its :meth:`~Sensor.radius` is the radius of the
+    circle through the footprint's corners.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from mgc.sensing.camera import DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera, Uncertainty
+from mgc.sim._pairs import near_pairs
+from mgc.validation import check_float
+
+__all__ = ["Sensor", "DiscSensor", "CameraSensor", "BackprojectionNoise", "level_poses",
+           "SENSORS"]
+
+
+def level_poses(positions: np.ndarray) -> np.ndarray:
+    """Level, yaw-0 poses ``(..., 6)`` for positions ``(..., 3)``."""
+    out = np.zeros(positions.shape[:-1] + (6,))
+    out[..., :3] = positions
+    return out
+
+
+class BackprojectionNoise:
+    """Measurement noise from the backprojection model of Section III.
+
+    The camera's true pose differs from the one the robot believes by an error uniform in the
+    box of ``uncertainty`` (position, roll, pitch, yaw), and the target's pixel by a noise
+    uniform in ``±uncertainty.pixels``; the measured position is the centre of that (quantised)
+    pixel backprojected through the believed pose. The error is therefore bounded by the
+    uncertainty region of :func:`mgc.sensing.backprojection.uncertainty_region`. Default: the
+    Section VII-A bounds (±5 px, ±5 cm, ±pi/18 yaw, ±pi/48 roll and pitch).
+    """
+
+    def __init__(self, uncertainty: Uncertainty = SECTION_VII_UNCERTAINTY) -> None:
+        if not isinstance(uncertainty, Uncertainty):
+            from mgc.errors import InvalidArgumentError
+
+            raise InvalidArgumentError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
+        self.uncertainty = uncertainty
+
+    def measure(self, camera: Camera, poses: np.ndarray, targets: np.ndarray,
+                rng: np.random.Generator) -> np.ndarray:
+        """Measured ground positions ``(P, 2)`` of ``targets`` ``(P, 2)`` seen from the
+        believed ``poses`` ``(P, 6)``."""
+        from mgc.sensing.backprojection import backproject_point
+        from mgc.sensing.camera import project
+
+        P = targets.shape[0]
+        if P == 0:
+            return np.zeros((0, 2))
+        bounds = self.uncertainty.pose_bounds()
+        true = poses + (2.0 * rng.random((P, 6)) - 1.0) * bounds
+        uv, _ = project(camera, true, targets)
+        uv = uv + (2.0 * rng.random((P, 2)) - 1.0) * self.uncertainty.pixels
+        return backproject_point(camera, poses, np.floor(uv) + 0.5)
+
+    def describe(self) -> dict:
+        return {"model": "backprojection", **self.uncertainty.to_dict()}
+
+
+class Sensor(ABC):
+    """A downward camera's footprint model; see the module docstring."""
+
+    name: str = ""
+
+    def __init__(self, camera: Camera, noise: BackprojectionNoise | None = None) -> None:
+        self.camera = camera
+        self.noise = noise
+
+    @abstractmethod
+    def radius(self, z: np.ndarray | float) -> np.ndarray:
+        """The footprint's radius (m) at altitude ``z``: every point in view is within it."""
+
+    @abstractmethod
+    def visible(self, poses: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Whether ground ``points`` ``(..., 2)`` are in view of ``poses`` ``(..., 6)``
+        (broadcast)."""
+
+    def pairs(self, robots: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(j, i)``: every robot ``j`` (positions ``(k, 3)``) and target ``i`` (``(n, 2)``)
+        with the target in view, sorted by robot then target."""
+        j, i = near_pairs(robots[:, :2], targets, self.radius(robots[:, 2]))
+        if j.size:
+            ok = self.visible(level_poses(robots[j]), targets[i])
+            j, i = j[ok], i[ok]
+        return j, i
+
+    def qualities(self, kind: str, poses: np.ndarray, targets: np.ndarray,
+                  visible: np.ndarray | None = None) -> np.ndarray:
+        """Qualities ``(c, n)`` of trajectories ``poses`` ``(c, T, 6)`` for targets ``(T, n,
+        2)`` under quality ``kind``; ``visible`` ``(c, T, n)`` when already known."""
+        from mgc.sensing.quality import qualities_in_view
+
+        if visible is None:
+            visible = self.visible(poses[:, :, None, :], targets[None])
+        return qualities_in_view(kind, poses, targets, visible, camera=self.camera)
+
+    def measure(self, robots: np.ndarray, targets: np.ndarray, j: np.ndarray, i: np.ndarray,
+                rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """One measurement per target in view (pairs ``(j, i)``), from the nearest robot
+        seeing it: ``(target ids, measured positions (len, 2))``."""
+        if i.size == 0:
+            return i, np.zeros((0, 2))
+        d2 = ((robots[j] - np.column_stack([targets[i], np.zeros(i.size)])) ** 2).sum(-1)
+        order = np.lexsort((d2, i))
+        first = np.concatenate([[True], i[order][1:] != i[order][:-1]])
+        pick = order[first]
+        ids, who = i[pick], j[pick]
+        if self.noise is None:
+            return ids, targets[ids].copy()
+        return ids, self.noise.measure(self.camera, level_poses(robots[who]), targets[ids], rng)
+
+    def describe(self) -> dict:
+        return {"model": self.name, "camera": self.camera.describe(),
+                "noise": None if self.noise is None else self.noise.describe()}
+
+
+class DiscSensor(Sensor):
+    """A disc footprint of radius ``z tan(fov / 2)`` (``fov`` the full angle, degrees).
+
+    Its camera (for quality kinds that need pixels, and for the noise model) is a 640 x 480
+    pinhole with ``fov`` across the image diagonal, so that the disc fits inside the image's
+    circumscribed circle.
+    """
+
+    name = "disc"
+
+    def __init__(self, fov: float = 60.0, noise: BackprojectionNoise | None = None) -> None:
+        self.fov = check_float("fov", fov, minimum=0.0, maximum=180.0, strict_minimum=True,
+                               strict_maximum=True)
+        self._tan = math.tan(math.radians(self.fov) / 2.0)
+        super().__init__(Camera.from_fov(640, 480, self.fov, axis="diagonal"), noise)
+
+    def radius(self, z):
+        return np.asarray(z, dtype=float) * self._tan
+
+    def visible(self, poses, points):
+        d2 = ((points[..., :2] - poses[..., :2]) ** 2).sum(-1)
+        r = poses[..., 2] * self._tan
+        return d2 <= r * r
+
+    def describe(self) -> dict:
+        return {**super().describe(), "fov_deg": self.fov}
+
+
+class CameraSensor(Sensor):
+    """The exact image footprint of ``camera`` (default 640 x 480, 60 degrees horizontal)."""
+
+    name = "camera"
+
+    def __init__(self, camera: Camera = DEFAULT_CAMERA,
+                 noise: BackprojectionNoise | None = None) -> None:
+        if not isinstance(camera, Camera):
+            from mgc.errors import InvalidArgumentError
+
+            raise InvalidArgumentError("camera", camera, "must be an mgc.sensing.Camera")
+        from mgc.sensing.camera import pixel_rays
+        from mgc.sensing.footprint import image_corners
+
+        rays = pixel_rays(camera, image_corners(camera))  # camera frame, z = 1
+        self._spread = float(np.hypot(rays[:, 0], rays[:, 1]).max())
+        super().__init__(camera, noise)
+
+    def radius(self, z):
+        return np.asarray(z, dtype=float) * self._spread
+
+    def visible(self, poses, points):
+        from mgc.sensing.footprint import in_view
+
+        return in_view(self.camera, poses, points)
+
+
+#: Sensors by name (the ``sensor`` parameter of a simulation).
+SENSORS = {"disc": DiscSensor, "camera": CameraSensor}

@@ -1,0 +1,271 @@
+"""Sweeps: grids of simulated trials on the study runner (:mod:`mgc.studies`), behind
+``mgc sweep CONFIG``.
+
+A sweep file is TOML (``.toml``) or JSON (``.json``)::
+
+    trials = 20          # trials per grid point: seeds seed, seed + 1, ..., seed + trials - 1
+    seed = 0             # the first seed (default 0)
+    [base]               # parameters shared by every trial (SimulationConfig names)
+    rounds = 50
+    [grid]               # lists; the sweep is their Cartesian product
+    robots = [1, 2, 4, 8]
+    max_target_speed = [0.25, 1.0]
+    planner = ["greedy", "ilp"]
+
+Every trial is a :class:`~mgc.studies.Job` of the task ``"simulate"``
+(:func:`simulate_task`) whose input is the trial's full configuration, so the store key is
+the configuration itself plus :func:`simulator_version` -- mgc's version and a fingerprint of
+the ``mgc/sim`` sources: a changed simulator recomputes, an unchanged one answers from the
+store. Trial ``t`` of every grid point uses the same seed, so the target paths are shared
+across planners and team sizes (common random numbers, :mod:`mgc.sim.simulation`) and
+differences between grid points are paired.
+
+Every configuration is checked before anything runs; an error names the file, the
+parameter and the value (:class:`~mgc.errors.InvalidArgumentError`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from mgc.errors import InvalidArgumentError
+from mgc.sim.config import SimulationConfig
+from mgc.validation import check_int
+
+__all__ = ["Sweep", "read_parameters", "simulator_version", "simulate_task", "trial_jobs",
+           "run_sweep", "SweepReport", "tidy_rows", "aggregate", "mean_ci", "ROUND_SERIES"]
+
+#: Per-round series kept in each trial's record (``<name>_by_round``).
+ROUND_SERIES = ("tracked", "held", "quality", "planned_objective", "realised_objective",
+                "planner_seconds")
+
+
+def read_parameters(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """A TOML (``.toml``) or JSON (``.json``) file of parameters as a dict; one-line errors
+    naming the file."""
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix not in (".toml", ".json"):
+        raise InvalidArgumentError("config", str(p), "must be a .toml or .json file")
+    text = p.read_bytes()  # FileNotFoundError propagates as such
+    try:
+        if suffix == ".toml":
+            import tomllib
+
+            data = tomllib.loads(text.decode("utf-8"))
+        else:
+            data = json.loads(text.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError) as exc:  # TOMLDecodeError, JSONDecodeError
+        raise InvalidArgumentError("", str(p), f"not valid {suffix[1:].upper()}: {exc}",
+                                   source=str(p)) from None
+    if not isinstance(data, dict):
+        raise InvalidArgumentError("", str(p), "must hold a table of parameters", source=str(p))
+    return data
+
+
+def simulator_version() -> str:
+    """``"<mgc version>+sim.<16 hex digits>"``: the SHA-256 of the ``mgc/sim`` sources."""
+    from mgc import __version__
+
+    h = hashlib.sha256()
+    folder = Path(__file__).resolve().parent
+    for f in sorted(folder.glob("*.py")):
+        h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
+    return f"{__version__}+sim.{h.hexdigest()[:16]}"
+
+
+def simulate_task(params: Mapping[str, Any]) -> dict[str, Any]:
+    """The study task ``"simulate"``: one trial of the configuration ``params``.
+
+    The record is the trial's summary (:meth:`mgc.sim.metrics.Metrics.summary`), the
+    ``<series>_by_round`` lists of :data:`ROUND_SERIES`, and ``planner_statuses`` (how many
+    rounds ended with each status).
+    """
+    from mgc.sim.simulation import simulate
+
+    res = simulate(SimulationConfig.from_dict(params))
+    record: dict[str, Any] = dict(res.summary)
+    for name in ROUND_SERIES:
+        record[f"{name}_by_round"] = [r[name] for r in res.rounds]
+    statuses: dict[str, int] = {}
+    for r in res.rounds:
+        statuses[r["planner_status"]] = statuses.get(r["planner_status"], 0) + 1
+    record["planner_statuses"] = statuses
+    record["footprint_radius"] = res.description["footprint_radius"]
+    return record
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A grid of trials (see the module docstring): ``base`` parameters, ``grid`` lists,
+    ``trials`` per point from seed ``seed``."""
+
+    base: Mapping[str, Any] = field(default_factory=dict)
+    grid: Mapping[str, Sequence[Any]] = field(default_factory=dict)
+    trials: int = 1
+    seed: int = 0
+    source: str | None = None
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], *, source: str | None = None) -> "Sweep":
+        try:
+            known = ("trials", "seed", "base", "grid")
+            for key in data:
+                if key not in known:
+                    raise InvalidArgumentError(str(key), data[key],
+                                               f"unknown sweep key; known: {', '.join(known)}")
+            base = data.get("base", {})
+            grid = data.get("grid", {})
+            for name, table in (("base", base), ("grid", grid)):
+                if not isinstance(table, Mapping):
+                    raise InvalidArgumentError(name, table, "must be a table")
+            params = SimulationConfig.names()
+            for name, table in (("base", base), ("grid", grid)):
+                for key in table:
+                    if key not in params:
+                        raise InvalidArgumentError(f"{name}.{key}", table[key],
+                                                   f"unknown parameter; known: {', '.join(params)}")
+            if "seed" in base or "seed" in grid:
+                raise InvalidArgumentError("seed", base.get("seed", grid.get("seed")),
+                                           "set the first seed at the top level (seed = S); "
+                                           "each trial gets its own")
+            for key, values in grid.items():
+                if not isinstance(values, list) or not values:
+                    raise InvalidArgumentError(f"grid.{key}", values, "must be a non-empty list")
+            trials = check_int("trials", data.get("trials", 1), minimum=1)
+            seed = check_int("seed", data.get("seed", 0), minimum=0)
+            sweep = cls(dict(base), {k: list(v) for k, v in grid.items()}, trials, seed, source)
+            sweep.points()  # check every configuration now, before any work
+            return sweep
+        except InvalidArgumentError as exc:
+            raise exc.with_source(source) if source and not exc.source else exc
+
+    @classmethod
+    def from_file(cls, path: str | os.PathLike[str]) -> "Sweep":
+        return cls.from_dict(read_parameters(path), source=str(path))
+
+    def points(self) -> list[tuple[dict[str, Any], SimulationConfig]]:
+        """``(labels, config)`` for every trial: labels are the grid values, ``trial`` and
+        ``seed``; every config checked."""
+        keys = list(self.grid)
+        out = []
+        for values in itertools.product(*(self.grid[k] for k in keys)):
+            coords = dict(zip(keys, values))
+            for t in range(self.trials):
+                seed = self.seed + t
+                params = {**self.base, **coords, "seed": seed}
+                where = ", ".join(f"{k}={v}" for k, v in coords.items())
+                try:
+                    cfg = SimulationConfig.from_dict(params)
+                except InvalidArgumentError as exc:
+                    field_name = f"grid.{exc.field}" if exc.field in coords else (
+                        f"base.{exc.field}" if exc.field in self.base else exc.field)
+                    raise InvalidArgumentError(
+                        field_name, exc.value,
+                        exc.reason + (f" (grid point {where})" if where else ""),
+                        source=self.source) from None
+                out.append(({**coords, "trial": t, "seed": seed}, cfg))
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"trials": self.trials, "seed": self.seed, "base": dict(self.base),
+                "grid": {k: list(v) for k, v in self.grid.items()}}
+
+
+def trial_jobs(points: Sequence[tuple[dict[str, Any], SimulationConfig]]) -> list:
+    """One ``"simulate"`` :class:`~mgc.studies.Job` per trial, keyed by its full
+    configuration and :func:`simulator_version`."""
+    from mgc.studies.jobs import Job
+
+    version = simulator_version()
+    return [Job("simulate", cfg.to_dict(), labels=labels, version=version)
+            for labels, cfg in points]
+
+
+@dataclass
+class SweepReport:
+    """What :func:`run_sweep` did: tidy ``rows`` (one per trial, in sweep order), the grid's
+    ``keys``, and the runner's counts."""
+
+    rows: list[dict[str, Any]]
+    keys: list[str]
+    computed: int
+    from_store: int
+    errors: int
+    seconds: float
+
+
+def tidy_rows(outcomes: Sequence[Any]) -> list[dict[str, Any]]:
+    """One flat dict per trial: its labels, ``status``, ``error``, ``cached``, then the
+    record's fields (lists and tables as JSON text)."""
+    rows = []
+    for o in outcomes:
+        row: dict[str, Any] = dict(o.job.labels)
+        row.update({"status": o.row["status"], "error": o.row["error"], "cached": o.cached,
+                    "job_seconds": o.row["seconds"]})
+        for k, v in (o.record or {}).items():
+            row[k] = json.dumps(v, sort_keys=True) if isinstance(v, (list, dict)) else v
+        rows.append(row)
+    return rows
+
+
+def run_sweep(sweep: Sweep, *, store: Any, workers: int | None = None,
+              scheduler: str | None = None, scheduler_file: str | None = None,
+              retry_errors: bool = False, progress: Any = None) -> SweepReport:
+    """Run every trial of ``sweep`` through :func:`mgc.studies.run_jobs` (local processes by
+    default, a Dask ``scheduler``, or in-process with ``workers=0``), answering finished
+    trials from ``store``."""
+    from mgc.studies.runner import run_jobs
+
+    jobs = trial_jobs(sweep.points())
+    report = run_jobs(jobs, store=store, workers=workers, scheduler=scheduler,
+                      scheduler_file=scheduler_file, retry_errors=retry_errors,
+                      progress=progress)
+    return SweepReport(tidy_rows(report.outcomes), list(sweep.grid), report.computed,
+                       report.from_store, report.errors, report.seconds)
+
+
+def mean_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float, float]:
+    """``(mean, low, high)``: the mean and its Student-t confidence interval (``level``);
+    the interval is the mean itself for fewer than two values."""
+    import numpy as np
+
+    a = np.asarray(values, dtype=float)
+    if a.size == 0:
+        return (math.nan, math.nan, math.nan)
+    m = float(a.mean())
+    if a.size < 2:
+        return (m, m, m)
+    from scipy.stats import t
+
+    half = float(t.ppf(0.5 + level / 2, a.size - 1) * a.std(ddof=1) / math.sqrt(a.size))
+    return (m, m - half, m + half)
+
+
+def aggregate(rows: Sequence[Mapping[str, Any]], keys: Sequence[str],
+              metrics: Sequence[str] = ("mean_tracked", "mean_quality", "planner_seconds"),
+              level: float = 0.95) -> list[dict[str, Any]]:
+    """Per grid point (the values of ``keys``): ``trials`` and, for each metric, ``<metric>``
+    (the mean over the successful trials), ``<metric>_low`` and ``<metric>_high`` (the
+    ``level`` confidence interval)."""
+    groups: dict[tuple, list[Mapping[str, Any]]] = {}
+    for r in rows:
+        if r.get("status") == "ok":
+            groups.setdefault(tuple(r.get(k) for k in keys), []).append(r)
+    out = []
+    for point, members in groups.items():
+        agg: dict[str, Any] = dict(zip(keys, point))
+        agg["trials"] = len(members)
+        for name in metrics:
+            m, lo, hi = mean_ci([float(r[name]) for r in members], level)
+            agg[name], agg[f"{name}_low"], agg[f"{name}_high"] = m, lo, hi
+        out.append(agg)
+    return out
