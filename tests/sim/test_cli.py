@@ -1,0 +1,81 @@
+"""``mgc simulate``: the fixed contract, the trace and plot files, errors before any work."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from mgc.cli import main
+
+SMALL = ["--robots", "2", "--targets", "6", "--rounds", "3"]
+
+
+def test_json_contract(capsys):
+    assert main(["simulate", *SMALL, "--seed", "5", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["format"] == "mgc-simulation" and doc["version"] == 1
+    assert doc["config"]["robots"] == 2 and doc["config"]["seed"] == 5
+    assert doc["config"]["footprint_radius"] == pytest.approx(2.0207, abs=1e-4)
+    assert len(doc["rounds"]) == 3 and doc["rounds"][2]["start"] == 4.0
+    assert doc["summary"]["simulated_seconds"] == 6.0
+
+
+def test_every_contract_flag_reaches_the_config(capsys):
+    args = ["--robots", "3", "--targets", "7", "--rounds", "2", "--round-seconds", "1.5",
+            "--max-target-speed", "0.25", "--robot-speed", "0.4", "--altitude", "4",
+            "--world", "25", "--planner", "stay", "--seed", "9", "--json"]
+    assert main(["simulate", *args]) == 0
+    c = json.loads(capsys.readouterr().out)["config"]
+    assert (c["robots"], c["targets"], c["rounds"], c["round_seconds"], c["max_target_speed"],
+            c["robot_speed"], c["altitude"], c["world"], c["planner"], c["seed"]) == \
+        (3, 7, 2, 1.5, 0.25, 0.4, 4.0, 25.0, "stay", 9)
+
+
+def test_text_output_trace_plot_and_config_file(tmp_path, capsys):
+    cfg = tmp_path / "p.toml"
+    cfg.write_text('robots = 2\ntargets = 6\nrounds = 2\nestimator = "kalman"\n')
+    trace, plot = tmp_path / "t.csv", tmp_path / "trial.svg"
+    assert main(["simulate", "--config", str(cfg), "--rounds", "3", "--trace", str(trace),
+                 "--plot", str(plot), "--climb-rates=-0.5,0,0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "2 robots (greedy) tracking 6 targets" in out and "mean tracked" in out
+    assert "27 candidates per robot" in out
+    lines = trace.read_text().splitlines()
+    assert lines[0] == "t,kind,id,x,y,z,footprint_radius,in_view"
+    assert len(lines) == 1 + (3 * 20 + 1) * (2 + 6)
+    assert plot.read_text().startswith("<?xml") and "<svg" in plot.read_text()[:500]
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--robots", "0"], "robots = 0"),
+    (["--max-target-speed", "-1"], "max_target_speed = -1.0"),
+    (["--robot-speed", "-0.5"], "robot_speed = -0.5"),
+    (["--world", "-5"], "world = -5.0"),
+    (["--round-seconds", "0.05"], "at least one sensing step"),
+    (["--planner", "magic"], "unknown planner"),
+    (["--world", "3"], "smaller than a footprint"),
+    (["--plot", "out.txt"], "extension must be one of"),
+    (["--plot", "nofolder/out.png"], "does not exist"),
+    (["--trace", "t.json"], "must end in .csv"),
+    (["--dpi", "0", "--plot", "x.png"], "dpi"),
+    (["--climb-rates", "a,b"], "--climb-rates"),
+    (["--robots", "two"], "invalid int value"),
+])
+def test_nonsense_is_one_line_and_exit_2_before_any_work(tmp_path, monkeypatch, capsys, args, words):
+    monkeypatch.chdir(tmp_path)
+    argv = ["simulate", *args] + ([] if "--trace" in args else ["--trace", "t.csv"])
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own type errors
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert words in err and err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+def test_missing_config_file(capsys):
+    assert main(["simulate", "--config", "nope.toml"]) == 2
+    assert "nope.toml" in capsys.readouterr().err
+

@@ -1,0 +1,42 @@
+"""Metrics and the trace file, alone."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mgc.sim.metrics import TRACE_COLUMNS, Metrics, Trace
+from mgc.sim.planners import Plan
+from mgc.sim.sensors import DiscSensor
+
+
+def test_step_counts_and_quality_are_the_papers_q():
+    m = Metrics(DiscSensor(60.0), "inverse-min-distance", rounds=1, steps=2)
+    robots = np.array([[0.0, 0.0, 2.0], [5.0, 0.0, 3.0]])
+    targets = np.array([[0.0, 0.0], [5.0, 1.0], [0.5, 0.0], [20.0, 20.0]])
+    j, i = DiscSensor(60.0).pairs(robots, targets)
+    m.step(1, 0.1, robots, targets, (j, i), held=3)
+    assert m.tracked[1] == 3 and m.held[1] == 3
+    assert m.quality[1] == pytest.approx(1 / 2.0 + 1 / np.hypot(3, 1) + 1 / np.hypot(2, 0.5))
+    m.step(2, 0.2, robots, targets[3:], DiscSensor(60.0).pairs(robots, targets[3:]), held=0)
+    rec = m.round(0, 0.0, Plan(np.zeros(2, int), 1.5, 2.0, "approximate", 0.01), 1.7,
+                  candidates=18, planned_targets=3)
+    assert rec["tracked"] == 1.5 and rec["held"] == 1.5
+    assert rec["quality_per_tracked"] == pytest.approx(m.quality[1] / 3)
+    s = m.summary(wall_seconds=0.5)
+    assert s["mean_tracked"] == 1.5 and s["planner_seconds"] == 0.01
+    assert s["mean_planned_objective"] == 1.5 and s["mean_realised_objective"] == 1.7
+
+
+def test_trace_is_atomic(tmp_path):
+    path = tmp_path / "t.csv"
+    with Trace(path) as tr:
+        tr.write(0.0, np.array([[1.0, 2.0, 3.5]]), np.array([2.0]), np.array([[1.0, 1.0]]),
+                 np.array([True]))
+        assert not path.exists()  # written to a temporary file until closed
+    assert path.read_text().splitlines() == [",".join(TRACE_COLUMNS), "0,robot,0,1,2,3.5,2,",
+                                             "0,target,0,1,1,0,,1"]
+    with pytest.raises(RuntimeError):
+        with Trace(tmp_path / "u.csv"):
+            raise RuntimeError("interrupted")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv"]  # no partial file left

@@ -1,0 +1,149 @@
+"""The loop: physics checked from the trace CSV, determinism, common random numbers."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from mgc.sim.simulation import TIMING_FIELDS, Simulation, simulate, streams
+
+from .conftest import read_trace, tiny
+
+
+def _check_physics(cfg, res, trace_path, *, disc=True):
+    tr = read_trace(trace_path)
+    rob, tgt = tr["robot"], tr["target"]
+    S, dt = cfg.steps_per_round, cfg.dt
+    # One row per entity per sensing step, t = 0, dt, ..., rounds * round_seconds.
+    assert np.allclose(rob["t"], np.arange(cfg.rounds * S + 1) * dt)
+    assert rob["xyz"].shape[1] == cfg.robots and tgt["xyz"].shape[1] == cfg.targets
+    # No robot faster than its limit (horizontal and vertical).
+    step = np.diff(rob["xyz"], axis=0)
+    horizontal = np.linalg.norm(step[..., :2], axis=-1) / dt
+    assert horizontal.max() <= cfg.robot_speed * (1 + 1e-6) + 1e-6
+    vertical = np.abs(step[..., 2]) / dt
+    assert vertical.max() <= max(abs(r) for r in cfg.climb_rates) * (1 + 1e-6) + 1e-6
+    assert (rob["xyz"][..., 2] >= cfg.z_min - 1e-9).all() and (rob["xyz"][..., 2] <= cfg.z_max + 1e-9).all()
+    # Robots and targets stay in the world; targets on the ground; targets obey their speed.
+    for xyz in (rob["xyz"], tgt["xyz"]):
+        assert (xyz[..., :2] >= -1e-9).all() and (xyz[..., :2] <= cfg.world + 1e-9).all()
+    assert (tgt["xyz"][..., 2] == 0).all()
+    tstep = np.linalg.norm(np.diff(tgt["xyz"][..., :2], axis=0), axis=-1) / dt
+    assert tstep.max() <= cfg.max_target_speed * (1 + 1e-6) + 1e-6
+    # in_view agrees with the positions and radii.
+    d = np.linalg.norm(tgt["xyz"][:, :, None, :2] - rob["xyz"][:, None, :, :2], axis=-1)
+    margin = (d - rob["footprint_radius"][:, None, :]).min(axis=-1)  # (steps, n)
+    seen = tgt["in_view"] == 1
+    assert set(np.unique(tgt["in_view"])) <= {0.0, 1.0}
+    if disc:
+        clear = np.abs(margin) > 1e-6  # away from the rim (the CSV has 10 digits)
+        assert np.array_equal(seen[clear], (margin <= 0)[clear])
+    else:  # the camera's footprint is inside its circumscribed circle
+        assert (margin[seen] <= 1e-6).all()
+        assert seen.any()
+    # The per-round "tracked" is the mean of the trace's counts over the round's steps.
+    counts = seen.sum(axis=1)
+    assert np.array_equal(counts, res.tracked)
+    for r, rec in enumerate(res.rounds):
+        assert rec["tracked"] == pytest.approx(counts[r * S + 1:(r + 1) * S + 1].mean(), abs=1e-12)
+    assert res.summary["mean_tracked"] == pytest.approx(counts[1:].mean())
+    # Quality is positive exactly when something is in view.
+    assert np.array_equal(res.quality > 0, counts > 0)
+    return tr
+
+
+@pytest.mark.parametrize("params", [
+    dict(),
+    dict(planner="ilp"),
+    dict(planner="random", target_motion="random-walk"),
+    dict(planner="stay", target_motion="constant-velocity"),
+    dict(estimator="kalman", noise=True),
+    dict(max_accel=0.4, candidates="grid4", robot_speed=0.8),
+    dict(climb_rates=[-0.5, 0.0, 0.5], altitude=3.0, z_min=1.5, z_max=5.0),
+    dict(world=8.0, start_side=8.0, targets=15, max_target_speed=1.5),  # walls are hit
+], ids=["greedy", "ilp", "random-walk", "stay-cv", "kalman-noise", "accel-grid4", "altitude",
+        "walls"])
+def test_physics_from_the_trace(tmp_path, params):
+    cfg = tiny(**params)
+    res = Simulation(cfg).run(trace=tmp_path / "t.csv")
+    _check_physics(cfg, res, tmp_path / "t.csv")
+    if "climb_rates" in params:
+        tr = read_trace(tmp_path / "t.csv")
+        assert np.ptp(tr["robot"]["xyz"][..., 2]) > 0  # altitude does change
+        assert np.ptp(tr["robot"]["footprint_radius"]) > 0
+
+
+def test_physics_with_the_camera_footprint(tmp_path):
+    cfg = tiny(sensor="camera", targets=30)
+    res = Simulation(cfg).run(trace=tmp_path / "t.csv")
+    _check_physics(cfg, res, tmp_path / "t.csv", disc=False)
+
+
+def _strip(doc):
+    doc = json.loads(json.dumps(doc))
+    for key in TIMING_FIELDS:
+        doc["summary"].pop(key)
+        for r in doc["rounds"]:
+            r.pop(key, None)
+    return doc
+
+
+@pytest.mark.parametrize("params", [dict(), dict(planner="ilp", noise=True),
+                                    dict(planner="random")])
+def test_same_seed_same_document(params):
+    a = simulate(tiny(**params)).to_dict()
+    b = simulate(tiny(**params)).to_dict()
+    assert _strip(a) == _strip(b)
+    c = simulate(tiny(**{**params, "seed": 4})).to_dict()
+    assert _strip(a) != _strip(c)
+    assert a["summary"]["wall_seconds"] > 0 and a["summary"]["planner_seconds"] >= 0
+
+
+def test_document_contract():
+    doc = simulate(tiny()).to_dict()
+    assert set(doc) == {"format", "version", "config", "rounds", "summary"}
+    assert (doc["format"], doc["version"]) == ("mgc-simulation", 1)
+    for key in ("robots", "targets", "rounds", "round_seconds", "max_target_speed",
+                "robot_speed", "altitude", "world", "planner", "seed", "footprint_radius",
+                "sensing_rate"):
+        assert key in doc["config"]
+    for r in doc["rounds"]:
+        assert {"round", "start", "tracked", "quality", "planned_objective", "planned_bound",
+                "planner_status", "planner_seconds"} <= set(r)
+    assert [r["start"] for r in doc["rounds"]] == [0.0, 2.0, 4.0, 6.0]
+    assert {"mean_tracked", "mean_quality", "wall_seconds", "planner_seconds"} <= set(doc["summary"])
+    assert all(r["planner_status"] in ("approximate", "optimal") for r in doc["rounds"])
+    json.dumps(doc, allow_nan=False)
+
+
+def test_common_random_numbers_across_planners_and_team_sizes():
+    runs = [simulate(tiny(**p), record_paths=True) for p in
+            (dict(), dict(planner="random"), dict(robots=6, planner="ilp"), dict(robots=1))]
+    ref = runs[0].target_paths
+    for other in runs[1:]:
+        assert np.array_equal(other.target_paths, ref)
+    # Robot j starts at the same place in every team that has a robot j.
+    assert np.array_equal(runs[2].robot_paths[0, :3], runs[0].robot_paths[0])
+    assert np.array_equal(runs[3].robot_paths[0, 0], runs[0].robot_paths[0, 0])
+    # ... while the robots' choices differ.
+    assert not np.array_equal(runs[0].robot_paths, runs[1].robot_paths)
+    # The streams are independent of one another.
+    s = streams(3)
+    assert len({g.random() for g in s.values()}) == len(s)
+
+
+def test_more_robots_and_better_planners_track_more_on_average():
+    """A sanity check on a few seeds (the study with confidence intervals is in analysis/)."""
+    def mean(**p):
+        return np.mean([simulate(tiny(rounds=6, targets=30, seed=s, **p)).summary["mean_tracked"]
+                        for s in range(4)])
+    assert mean(robots=6) > mean(robots=1)
+    assert mean(planner="greedy") > mean(planner="stay")
+
+
+def test_realised_objective_scores_what_was_flown():
+    res = simulate(tiny(max_target_speed=0.0, noise=False, rounds=3))
+    for r in res.rounds[1:]:  # static targets: after round 0 the predictions are exact
+        assert r["realised_objective"] >= r["planned_objective"] - 1e-9

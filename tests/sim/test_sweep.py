@@ -1,0 +1,200 @@
+"""Sweeps on the study runner: files, keys, local = in-process = Dask, kill and resume."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+
+from mgc.errors import InvalidArgumentError
+from mgc.sim import sweep as sw
+from mgc.studies import Store
+
+TIMING = ("wall_seconds", "planner_seconds", "planner_seconds_by_round", "job_seconds")
+
+SMALL = {"trials": 2, "seed": 7, "base": {"rounds": 3, "targets": 10},
+         "grid": {"robots": [1, 3], "planner": ["greedy", "stay"]}}
+
+
+def _essence(rows):
+    return [{k: v for k, v in r.items() if k not in TIMING + ("cached",)} for r in rows]
+
+
+def test_points_cover_the_grid_with_shared_seeds():
+    s = sw.Sweep.from_dict(SMALL)
+    pts = s.points()
+    assert len(pts) == 2 * 2 * 2
+    labels = [lab for lab, _ in pts]
+    assert labels[0] == {"robots": 1, "planner": "greedy", "trial": 0, "seed": 7}
+    assert {lab["seed"] for lab in labels} == {7, 8}
+    cfgs = [c for _, c in pts]
+    assert all(c.rounds == 3 and c.targets == 10 for c in cfgs)
+
+
+@pytest.mark.parametrize("data,words", [
+    ({"trials": 0}, "trials = 0"),
+    ({"grid": {"robots": 3}}, "grid.robots = 3: must be a non-empty list"),
+    ({"grid": {"robot": [1]}}, "grid.robot"),
+    ({"base": {"planner": "nope"}}, "base.planner = 'nope': unknown planner"),
+    ({"grid": {"robots": [2, 0]}}, "grid.robots = 0: must be >= 1 (grid point robots=0)"),
+    ({"base": {"seed": 3}}, "seed"),
+    ({"extra": 1}, "unknown sweep key"),
+])
+def test_bad_sweeps_name_the_file_and_field(data, words):
+    with pytest.raises(InvalidArgumentError) as info:
+        sw.Sweep.from_dict(data, source="s.toml")
+    assert str(info.value).startswith("s.toml: ") and words in str(info.value)
+
+
+def test_toml_and_json_files(tmp_path):
+    (tmp_path / "a.toml").write_text('trials = 2\n[base]\nrounds = 2\n[grid]\nrobots = [1, 2]\n')
+    (tmp_path / "a.json").write_text(json.dumps({"trials": 2, "base": {"rounds": 2},
+                                                 "grid": {"robots": [1, 2]}}))
+    a, b = sw.Sweep.from_file(tmp_path / "a.toml"), sw.Sweep.from_file(tmp_path / "a.json")
+    assert a.to_dict() == b.to_dict()
+    (tmp_path / "bad.toml").write_text("trials = \n")
+    with pytest.raises(InvalidArgumentError, match="bad.toml: not valid TOML"):
+        sw.Sweep.from_file(tmp_path / "bad.toml")
+    with pytest.raises(InvalidArgumentError, match=".toml or .json"):
+        sw.Sweep.from_file(tmp_path / "a.yaml")
+
+
+def test_job_keys_are_the_configuration_and_the_simulator_version(monkeypatch):
+    pts = sw.Sweep.from_dict(SMALL).points()
+    jobs = sw.trial_jobs(pts)
+    assert len({j.key for j in jobs}) == len(jobs)
+    assert jobs[0].task == "simulate" and jobs[0].input == pts[0][1].to_dict()
+    version = sw.simulator_version()
+    assert jobs[0].version == version and "+sim." in version
+    relabelled = sw.trial_jobs([({"other": 1}, pts[0][1])])[0]
+    assert relabelled.key == jobs[0].key  # labels are not part of the key
+    monkeypatch.setattr(sw, "simulator_version", lambda: "0.1.0+sim.changed")
+    assert sw.trial_jobs(pts[:1])[0].key != jobs[0].key
+
+
+def test_in_process_equals_local_processes_and_the_store_answers_repeats(tmp_path, monkeypatch):
+    s = sw.Sweep.from_dict(SMALL)
+    with Store(":memory:") as mem:
+        inline = sw.run_sweep(s, store=mem, workers=0)
+    with Store(tmp_path / "s.sqlite") as store:
+        local = sw.run_sweep(s, store=store, workers=2)
+        assert local.computed == 8 and local.errors == 0
+        assert _essence(local.rows) == _essence(inline.rows)
+        again = sw.run_sweep(s, store=store, workers=2)
+        assert again.computed == 0 and again.from_store == 8
+        assert again.rows == [{**r, "cached": True} for r in local.rows]
+        # A changed simulator recomputes.
+        monkeypatch.setattr(sw, "simulator_version", lambda: "0.1.0+sim.changed")
+        changed = sw.run_sweep(s, store=store, workers=0)
+        assert changed.computed == 8
+    pts = sw.aggregate(local.rows, ["robots", "planner"])
+    assert [p["trials"] for p in pts] == [2, 2, 2, 2]
+    for p in pts:
+        assert p["mean_tracked_low"] <= p["mean_tracked"] <= p["mean_tracked_high"]
+
+
+def test_mean_ci():
+    m, lo, hi = sw.mean_ci([1.0, 2.0, 3.0])
+    assert m == 2.0 and lo == pytest.approx(2 - 4.302653 / 3 ** 0.5, rel=1e-6)
+    assert hi == pytest.approx(2 + 4.302653 / 3 ** 0.5, rel=1e-6)
+    assert sw.mean_ci([5.0]) == (5.0, 5.0, 5.0)
+
+
+def test_sweep_cli_table_and_json(tmp_path, capsys):
+    from mgc.cli import main
+
+    cfg = tmp_path / "s.json"
+    cfg.write_text(json.dumps(SMALL))
+    out, store = tmp_path / "rows.csv", tmp_path / "s.sqlite"
+    assert main(["sweep", str(cfg), "--workers", "0", "--store", str(store), "--out", str(out),
+                 "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "mean tracked [95% CI]" in text and "8 trials: 8 computed" in text
+    lines = out.read_text().splitlines()
+    assert len(lines) == 9 and lines[0].startswith("robots,planner,trial,seed,status")
+    assert main(["sweep", str(cfg), "--store", str(store), "--json", "--no-progress"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["from_store"] == 8 and doc["computed"] == 0 and len(doc["points"]) == 4
+    assert main(["sweep", str(cfg), "--out", str(tmp_path / "x.txt")]) == 2
+    assert main(["sweep", str(cfg), "--workers", "-1"]) == 2
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"grid": {"robots": [0]}}))
+    assert main(["sweep", str(bad), "--store", str(store)]) == 2
+    assert "bad.json: grid.robots = 0" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_dask_cluster_equals_the_local_run(dask_cluster, tmp_path):
+    s = sw.Sweep.from_dict(SMALL)
+    with Store(":memory:") as mem:
+        local = sw.run_sweep(s, store=mem, workers=0)
+    with Store(tmp_path / "d.sqlite") as store:
+        remote = sw.run_sweep(s, store=store, scheduler=dask_cluster["address"])
+        assert remote.computed == 8 and remote.errors == 0
+        workers = {r[0] for r in sqlite3.connect(tmp_path / "d.sqlite").execute(
+            "SELECT worker FROM jobs")}
+    assert _essence(remote.rows) == _essence(local.rows)
+    assert len(workers) == 2  # both Dask workers took trials
+
+
+def _rows(path):
+    db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+    try:
+        return {r[0]: r[1:] for r in db.execute("SELECT key, run_id, finished_at, record FROM jobs")}
+    finally:
+        db.close()
+
+
+@pytest.mark.slow
+def test_sigkill_midway_then_resume_recomputes_nothing(tmp_path):
+    cfg = tmp_path / "s.toml"
+    cfg.write_text("trials = 8\n[base]\nrounds = 20\ntargets = 50\n[grid]\nrobots = [2, 4]\n")
+    store = tmp_path / "s.sqlite"
+    cmd = [sys.executable, "-m", "mgc", "sweep", str(cfg), "--workers", "1", "--store",
+           str(store), "--json", "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            stdin=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and proc.poll() is None:
+            try:
+                if store.exists() and len(_rows(store)) >= 3:
+                    break
+            except sqlite3.OperationalError:
+                pass
+            time.sleep(0.02)
+        assert proc.poll() is None, "the sweep finished before it could be killed"
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=30)
+        proc.stdout.close()
+        proc.stderr.close()
+    assert proc.returncode == -signal.SIGKILL
+    before = _rows(store)
+    assert 3 <= len(before) < 16
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=300,
+                          stdin=subprocess.DEVNULL)
+    assert done.returncode == 0, done.stderr
+    doc = json.loads(done.stdout)
+    assert doc["from_store"] == len(before) and doc["computed"] == 16 - len(before)
+    after = _rows(store)
+    assert len(after) == 16
+    for key, values in before.items():
+        assert after[key] == values  # not recomputed: same run, same time, same record
+    # What was stored before the kill is what an uninterrupted in-process run computes.
+    sweep = sw.Sweep.from_file(cfg)
+    jobs = sw.trial_jobs(sweep.points())
+    for job in [j for j in jobs if j.key in before][:3]:
+        ref = sw.simulate_task(job.input)
+        stored = json.loads(after[job.key][2])
+        assert stored["tracked_by_round"] == ref["tracked_by_round"]
+        assert stored["mean_quality"] == ref["mean_quality"]
