@@ -6,6 +6,8 @@ At every sensing step (:meth:`Metrics.step`), from the *true* positions:
     the number of targets inside some robot's footprint (Fig. 4(a) and 5 of the paper);
 ``held``
     the number of tracks the estimator holds (targets measured within its timeout);
+``altitude``
+    the robots' mean altitude (m);
 ``quality``
     the total quality ``Q(t) = sum_i max_j q_i(r_j, t)`` of Section III, with ``q`` the
     quality kind of the simulation evaluated at that instant (for
@@ -55,6 +57,7 @@ class Metrics:
         self.tracked = np.zeros(size, dtype=np.int64)
         self.held = np.zeros(size, dtype=np.int64)
         self.quality = np.zeros(size)
+        self.altitude = np.zeros(size)
         self.rounds: list[dict[str, Any]] = []
 
     def in_view(self, n: int, i: np.ndarray) -> np.ndarray:
@@ -68,14 +71,18 @@ class Metrics:
         """Record sensing step ``index`` at time ``t`` (robots ``(k, 3)``, targets ``(n, 2)``,
         the in-view ``pairs`` ``(j, i)`` and the number of tracks held)."""
         j, i = pairs
-        seen, local = np.unique(i, return_inverse=True)
+        n = targets.shape[0]
+        mask = self.in_view(n, i)
+        seen = np.flatnonzero(mask)
         self.t[index] = t
         self.tracked[index] = seen.size
         self.held[index] = held
+        self.altitude[index] = float(robots[:, 2].mean())
         if seen.size:
             k = robots.shape[0]
+            local = np.cumsum(mask) - 1  # target -> its column among those seen
             visible = np.zeros((k, 1, seen.size), dtype=bool)
-            visible[j, 0, local] = True
+            visible[j, 0, local[i]] = True
             q = self.sensor.qualities(self.quality_kind, level_poses(robots)[:, None, :],
                                       targets[seen][None], visible)
             self.quality[index] = float(q.max(axis=0).sum())
@@ -110,6 +117,7 @@ class Metrics:
             "last_round_tracked": self.rounds[-1]["tracked"] if self.rounds else 0.0,
             "mean_planned_objective": _mean(np.array([r["planned_objective"] for r in self.rounds])),
             "mean_realised_objective": _mean(np.array([r["realised_objective"] for r in self.rounds])),
+            "mean_altitude": _mean(self.altitude[sl]),
             "simulated_seconds": float(self.t[-1]),
             "wall_seconds": wall_seconds,
             "planner_seconds": float(sum(r["planner_seconds"] for r in self.rounds)),

@@ -127,13 +127,14 @@ class Sensor(ABC):
         seeing it: ``(target ids, measured positions (len, 2))``."""
         if i.size == 0:
             return i, np.zeros((0, 2))
+        if self.noise is None:  # exact: who measures does not matter
+            ids = np.flatnonzero(np.bincount(i, minlength=targets.shape[0]))
+            return ids, targets[ids]
         d2 = ((robots[j] - np.column_stack([targets[i], np.zeros(i.size)])) ** 2).sum(-1)
         order = np.lexsort((d2, i))
         first = np.concatenate([[True], i[order][1:] != i[order][:-1]])
         pick = order[first]
         ids, who = i[pick], j[pick]
-        if self.noise is None:
-            return ids, targets[ids].copy()
         return ids, self.noise.measure(self.camera, level_poses(robots[who]), targets[ids], rng)
 
     def describe(self) -> dict:
@@ -159,6 +160,10 @@ class DiscSensor(Sensor):
 
     def radius(self, z):
         return np.asarray(z, dtype=float) * self._tan
+
+    def pairs(self, robots, targets):
+        # The disc is exactly the radius test of the pruning step.
+        return near_pairs(robots[:, :2], targets, self.radius(robots[:, 2]))
 
     def visible(self, poses, points):
         d2 = ((points[..., :2] - poses[..., :2]) ** 2).sum(-1)

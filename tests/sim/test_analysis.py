@@ -1,0 +1,72 @@
+"""The Section VI study (analysis/simulation_study.py) runs end to end on tiny parameters, so
+it cannot rot; the full study (20 trials a point) is run by hand and committed."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+
+from mgc.studies import Store
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _load():
+    path = ROOT / "analysis" / "simulation_study.py"
+    spec = importlib.util.spec_from_file_location("simulation_study", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def tiny_study():
+    st = _load()
+    with Store(":memory:") as store:
+        kw = dict(trials=3, rounds=4, targets=20, store=store, workers=0)
+        f4 = st.fig4(robots=(1, 3), speeds=(0.25, 1.0), **kw)
+        f5 = st.fig5(f4, spread_trials=2)
+        pl = st.planners(methods=("greedy", "ilp", "stay"), robots=(3,), **kw)
+        alt = st.altitude(altitudes=(2.0, 5.0), robots=3, **kw)
+        rob = st.robustness(motions=("random-walk",), estimators=(), robots=(1, 3),
+                            speeds=(0.25, 1.0), **kw)
+    return st, f4, f5, pl, alt, rob
+
+
+def test_study_tables_claims_and_figures(tiny_study, tmp_path):
+    st, f4, f5, pl, alt, rob = tiny_study
+    assert len(f4["points"]) == 4 and all(p["tracked"]["n"] == 3 for p in f4["points"])
+    for p in f4["points"]:
+        t = p["tracked"]
+        assert t["low"] <= t["mean"] <= t["high"] and 0 <= t["mean"] <= 20
+    assert set(f5["speeds"]) == {0.25, 1.0}
+    s = f5["speeds"][1.0]
+    assert len(s["one_trial_tracked"]) == 4 * 20 + 1 and len(s["round_mean"]) == 4
+    assert s["spread_first_last"][1] > s["spread_first_last"][0]  # fast targets spread out
+    ilp = next(p for p in pl["points"] if p["planner"] == "ilp")
+    assert ilp["planned_objective"]["mean"] > 0 and ilp["tracked_minus_greedy"]["n"] == 3
+    low, high = alt["fixed"]
+    assert high["tracked"]["mean"] > low["tracked"]["mean"]  # a bigger footprint sees more
+    assert high["quality_per_tracked"]["mean"] < low["quality_per_tracked"]["mean"]
+    assert high["footprint_radius"] > low["footprint_radius"]
+    assert len(alt["free"]) == 2 and all(1.0 <= f["mean_altitude"]["mean"] <= 9.0 for f in alt["free"])
+    cl = st.claims(f4, f5, pl, alt, rob)
+    assert {type(c["held"]) for c in cl} == {bool} and len(cl) == 11
+    assert next(c for c in cl if "each target seen worse" in c["claim"])["held"]
+    md = st.markdown(f4, f5, pl, alt, rob, cl, 1.0, "tiny")
+    assert "| claim | held? | evidence |" in md and "## Fig. 4(a)" in md
+    for plot, arg, name in ((st.plot_fig4, f4, "f4.svg"), (st.plot_fig5, f5, "f5.png"),
+                            (st.plot_planners, pl, "pl.pdf"), (st.plot_altitude, alt, "a.png")):
+        assert plot(arg, tmp_path / name).stat().st_size > 1000
+    json.dumps(st._json_ready({"fig4": f4, "claims": cl}), allow_nan=False)
+
+
+def test_paired_differences_use_the_shared_seeds(tiny_study):
+    st = tiny_study[0]
+    a = [{"seed": s, "m": float(s)} for s in range(4)]
+    b = [{"seed": s, "m": 0.5 * s} for s in range(1, 5)]
+    d = st.paired(a, b, "m")
+    assert d["n"] == 3 and d["mean"] == pytest.approx((0.5 + 1.0 + 1.5) / 3)
