@@ -94,7 +94,9 @@ class Grid4(Primitives):
 
 class AltitudeSteps(Primitives):
     """Each command of ``base`` combined with each vertical rate of ``climb_rates`` (m/s,
-    positive up; include 0 to keep the level moves)."""
+    positive up; include 0 to keep the level moves). The level moves come first, whatever the
+    order given, so a planner that breaks ties by the lowest index (greedy) keeps its
+    altitude when nothing is to be gained, rather than drifting down or up."""
 
     def __init__(self, base: Primitives, climb_rates: Sequence[float]) -> None:
         rates = [check_float(f"climb_rates[{i}]", r) for i, r in enumerate(climb_rates)]
@@ -102,7 +104,7 @@ class AltitudeSteps(Primitives):
             raise InvalidArgumentError("climb_rates", list(climb_rates),
                                        "must list distinct vertical speeds (m/s)")
         commands, names = [], []
-        for r in rates:
+        for r in sorted(rates, key=lambda r: r != 0):  # level first, then as given
             c = base.commands.copy()
             c[:, 2] = r
             commands.append(c)

@@ -70,3 +70,20 @@ def test_paired_differences_use_the_shared_seeds(tiny_study):
     b = [{"seed": s, "m": 0.5 * s} for s in range(1, 5)]
     d = st.paired(a, b, "m")
     assert d["n"] == 3 and d["mean"] == pytest.approx((0.5 + 1.0 + 1.5) / 3)
+
+
+def test_the_example_sweep_file_is_valid():
+    from mgc.sim.sweep import Sweep
+
+    s = Sweep.from_file(ROOT / "analysis" / "simulation_sweep.toml")
+    assert s.trials == 20 and len(s.points()) == 4 * 2 * 20
+
+
+def test_benchmark_trial_function_reduced():
+    path = ROOT / "benchmarks" / "bench_sim.py"
+    spec = importlib.util.spec_from_file_location("bench_sim", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    r = module.trial({"robots": 2, "targets": 5, "rounds": 2}, 2)
+    assert r["runs"] == 2 and 0 < r["planner_share"] < 1
+    assert r["simulated_per_wall"] == pytest.approx(4.0 / r["wall_seconds"])

@@ -33,7 +33,8 @@ def test_grid4_and_altitude_steps():
     g = Grid4(1.0)
     assert g.names == ("stay", "E", "N", "W", "S") and np.abs(g.commands).sum() == 4
     a = AltitudeSteps(Radial(0.5), (-0.5, 0.0, 0.5))
-    assert a.m == 27 and a.climb_rate == 0.5 and a.names[a.stay] == "stay"
+    assert a.m == 27 and a.climb_rate == 0.5 and a.names[a.stay] == "stay" and a.stay == 0
+    assert a.names[:2] == ("stay", "E") and a.names[9] == "stay@-0.5m/s"  # level first
     assert "E@+0.5m/s" in a.names and "stay@-0.5m/s" in a.names
     with pytest.raises(InvalidArgumentError, match="stay"):
         AltitudeSteps(Radial(0.5), (0.5,))
