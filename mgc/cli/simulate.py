@@ -143,6 +143,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _print(result) -> None:
+    from mgc.cli._table import print_table
+
     cfg, s = result.config, result.summary
     d = result.description
     print(f"{cfg.robots} robots ({cfg.planner}) tracking {cfg.targets} targets "
@@ -160,11 +162,9 @@ def _print(result) -> None:
         table.append((str(r["round"]), f"{r['start']:g}", f"{r['tracked']:.2f}",
                       f"{r['held']:.2f}", f"{r['quality']:.4g}", f"{r['planned_objective']:.4g}",
                       bound, r["planner_status"], f"{1e3 * r['planner_seconds']:.3g}"))
-    widths = [max(len(row[i]) for row in table) for i in range(len(head))]
     if every > 1:
         print(f"(every {every}th round)")
-    for row in table:
-        print("  ".join(c.rjust(w) for c, w in zip(row, widths)))
+    print_table(table, right=True)
     print(f"mean tracked {s['mean_tracked']:.3f} of {cfg.targets}, tracks held "
           f"{s['mean_held']:.3f}, quality {s['mean_quality']:.4g} (1/m; "
           f"{s['mean_quality_per_tracked']:.4g} per tracked target); "

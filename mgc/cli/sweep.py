@@ -37,6 +37,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import json
 
+    from mgc.cli._table import print_table
     from mgc.cli.simulate import check_table_path
     from mgc.sim.sweep import Sweep, aggregate, run_sweep
     from mgc.studies.comparison import DEFAULT_STORE
@@ -74,9 +75,7 @@ def run(args: argparse.Namespace) -> int:
                       f"{p['mean_tracked_high']:.2f}]",
                       f"{p['mean_quality']:.3f} [{p['mean_quality_low']:.3f}, "
                       f"{p['mean_quality_high']:.3f}]", f"{p['planner_seconds']:.3g}"))
-    widths = [max(len(str(row[i])) for row in table) for i in range(len(head))]
-    for row in table:
-        print("  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip())
+    print_table(table)
     for r in report.rows:
         if r["error"]:
             print(f"error: trial {r['trial']} seed {r['seed']}: {r['error']}")

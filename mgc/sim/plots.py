@@ -49,7 +49,7 @@ def plot_trial(result, path: str | os.PathLike[str], *, dpi: float | None = None
         ax.set_aspect("equal")
         axis_labels(ax, "x (m)", "y (m)")
         ax.set_title("paths and last footprints")
-        legend(ax, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=6.5)
+        legend(ax, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=6.5)
         bx.plot(result.t, result.tracked, color=color(0), lw=0.9, label="in view")
         bx.plot(result.t, result.held, color=color(1), lw=0.9, ls="--", label="tracks held")
         bx.set_xlim(0, float(result.t[-1]) if result.t.size else 1.0)
