@@ -6,9 +6,9 @@
   under 60 s;
 * a cold process: ``import`` + building the simulation (which warms the planner: numba
   compilation for greedy) + the first trial, each timed separately;
-* sweep throughput: the same 16 trials through :func:`mgc.sim.sweep.run_sweep` with 1 and 2
+* sweep throughput: the same trials through :func:`mgc.sim.sweep.run_sweep` with 1 and 2
   local worker processes (wall time includes starting the pool) and, with ``--dask``, on a
-  local Dask cluster of 2 one-thread workers.
+  local Dask cluster of 2 one-thread workers (32 trials: 4 and 8 robots, 50 rounds).
 
 What is measured: ``wall`` is :class:`mgc.sim.Simulation.run` (the loop, sensing, estimation,
 instance building, planning, metrics), after the planner was warmed by building the
@@ -121,7 +121,7 @@ def main(quick: bool = False, dask: bool = False, repeat: int = 5) -> None:
     large = dict(LARGE, rounds=10) if quick else LARGE
     rows["100 robots x 5000 targets, greedy"] = trial({**large, "planner": "greedy"}, 1)
     cold_greedy = cold({**PAPER, "planner": "greedy"})
-    sw = sweep_throughput(8 if quick else 16, 20 if quick else 50, dask)
+    sw = sweep_throughput(8 if quick else 32, 20 if quick else 50, dask)
     lines = ["# Simulator benchmark", "",
              f"`python benchmarks/bench_sim.py{' --quick' if quick else ''}{' --dask' if dask else ''}`"
              f" on {os.cpu_count()} CPUs (shared machine), {time.perf_counter() - t_all:.0f} s in all. "
