@@ -61,7 +61,7 @@ def _check_physics(cfg, res, trace_path, *, disc=True):
     dict(planner="stay", target_motion="constant-velocity"),
     dict(estimator="kalman", noise=True),
     dict(max_accel=0.4, candidates="grid4", robot_speed=0.8),
-    dict(climb_rates=[-0.5, 0.0, 0.5], altitude=3.0, z_min=1.5, z_max=5.0),
+    dict(climb_rates=[-0.5, 0.0, 0.5], altitude=3.0, z_min=1.5, z_max=5.0, targets=30),
     dict(world=8.0, start_side=8.0, targets=15, max_target_speed=1.5),  # walls are hit
 ], ids=["greedy", "ilp", "random-walk", "stay-cv", "kalman-noise", "accel-grid4", "altitude",
         "walls"])
