@@ -42,16 +42,19 @@ LARGE = dict(robots=100, targets=5000, world=200.0, rounds=50, seed=0)
 
 def trial(params: dict, repeat: int) -> dict:
     sim = Simulation(SimulationConfig.from_dict(params))  # warms the planner
-    walls, planners, summary = [], [], None
+    walls, planners, cpus, summary = [], [], [], None
     for _ in range(repeat):
+        c0 = time.process_time()
         res = sim.run()
+        cpus.append(time.process_time() - c0)
         walls.append(res.summary["wall_seconds"])
         planners.append(res.summary["planner_seconds"])
         summary = res.summary
     best = min(range(repeat), key=walls.__getitem__)
     wall, planner = walls[best], planners[best]
     return {"params": params, "runs": repeat, "wall_seconds": wall,
-            "wall_seconds_median": statistics.median(walls), "planner_seconds": planner,
+            "wall_seconds_median": statistics.median(walls), "cpu_seconds": cpus[best],
+            "planner_seconds": planner,
             "planner_share": planner / wall, "simulated_seconds": summary["simulated_seconds"],
             "simulated_per_wall": summary["simulated_seconds"] / wall,
             "mean_tracked": summary["mean_tracked"]}
@@ -115,6 +118,7 @@ def sweep_throughput(trials: int, rounds: int, dask: bool) -> dict:
 
 def main(quick: bool = False, dask: bool = False, repeat: int = 5) -> None:
     t_all = time.perf_counter()
+    load_before = os.getloadavg()
     rows = {}
     rows["paper, greedy"] = trial({**PAPER, "planner": "greedy"}, repeat)
     rows["paper, ilp"] = trial({**PAPER, "planner": "ilp"}, max(1, repeat // 2))
@@ -124,13 +128,15 @@ def main(quick: bool = False, dask: bool = False, repeat: int = 5) -> None:
     sw = sweep_throughput(8 if quick else 32, 20 if quick else 50, dask)
     lines = ["# Simulator benchmark", "",
              f"`python benchmarks/bench_sim.py{' --quick' if quick else ''}{' --dask' if dask else ''}`"
-             f" on {os.cpu_count()} CPUs (shared machine), {time.perf_counter() - t_all:.0f} s in all. "
+             f" on {os.cpu_count()} CPUs shared with other jobs (load average "
+             f"{load_before[0]:.1f} before, {os.getloadavg()[0]:.1f} after), "
+             f"{time.perf_counter() - t_all:.0f} s in all. "
              "Wall = `Simulation.run` after the planner was warmed (building the simulation runs "
              "the method once on a tiny instance: numba compilation for greedy); planner = the "
              "sum of the rounds' `mgc.solve` seconds inside that wall time. In-process trials: "
              "best of the runs shown.", "",
-             "| trial | runs | wall s (best / median) | planner s | planner share | "
-             "simulated s per wall s | mean tracked | target |", "|---|---|---|---|---|---|---|---|"]
+             "| trial | runs | wall s (best / median) | CPU s | planner s | planner share | "
+             "simulated s per wall s | mean tracked | target |", "|---|---|---|---|---|---|---|---|---|"]
     targets = {"paper, greedy": 1.0, "100 robots x 5000 targets, greedy": 60.0}
     for name, r in rows.items():
         goal = targets.get(name)
@@ -138,6 +144,7 @@ def main(quick: bool = False, dask: bool = False, repeat: int = 5) -> None:
             f"< {goal:g} s: {'met' if r['wall_seconds'] < goal else 'NOT met'}")
         lines.append(f"| {name}{' (10 rounds)' if quick and '100' in name else ''} | {r['runs']} | "
                      f"{r['wall_seconds']:.3g} / {r['wall_seconds_median']:.3g} | "
+                     f"{r['cpu_seconds']:.3g} | "
                      f"{r['planner_seconds']:.3g} | {100 * r['planner_share']:.1f}% | "
                      f"{r['simulated_per_wall']:.0f} | {r['mean_tracked']:.2f} | {verdict} |")
     lines += ["", "A cold process (paper trial, greedy): `import mgc.sim` "
@@ -153,7 +160,7 @@ def main(quick: bool = False, dask: bool = False, repeat: int = 5) -> None:
         lines.append(f"| {name} | {secs:.2f} | {sw['trials'] / secs:.2f} |")
     lines += ["", f"Speed-up with 2 local workers: **{sw['speedup_2_workers']:.2f}x**; same results "
               f"with 1 and 2 workers: {sw['same_results']}."]
-    write("sim", {"trials": rows, "cold_process": cold_greedy, "sweep": sw, "quick": quick},
+    write("sim", {"load_average": [load_before, os.getloadavg()], "trials": rows, "cold_process": cold_greedy, "sweep": sw, "quick": quick},
           "\n".join(lines))
 
 
