@@ -38,15 +38,15 @@ def parse_angle(text: str) -> float:
         pass
     match = _PI.match(text)
     if not match:
-        from mgc.errors import InvalidInstanceError
+        from mgc.errors import InvalidArgumentError
 
-        raise InvalidInstanceError("phi", text, "must be a number of radians or of the form a*pi/b")
+        raise InvalidArgumentError("phi", text, "must be a number of radians or of the form a*pi/b")
     factor = float(match.group(1)) if match.group(1) else 1.0
     divisor = float(match.group(2)) if match.group(2) else 1.0
     if divisor == 0:
-        from mgc.errors import InvalidInstanceError
+        from mgc.errors import InvalidArgumentError
 
-        raise InvalidInstanceError("phi", text, "divides by zero")
+        raise InvalidArgumentError("phi", text, "divides by zero")
     return factor * math.pi / divisor
 
 
@@ -79,7 +79,7 @@ def _fmt(x: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from mgc.errors import InvalidInstanceError
+    from mgc.errors import InvalidArgumentError
     from mgc.theory.theorem1 import LineInstance, check_parameters, construct, verify
 
     phi = parse_angle(args.phi)
@@ -87,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
                                                   phi=phi, v=args.v)
     if (args.d12 is None) != (args.d23 is None):
         which = "d12" if args.d12 is None else "d23"
-        raise InvalidInstanceError(which, None, "--d12 and --d23 must be given together")
+        raise InvalidArgumentError(which, None, "--d12 and --d23 must be given together")
     if args.d12 is None:
         inst = construct(alpha, beta, z_min=z_min, phi=phi, v=v, margin=args.margin)
     else:

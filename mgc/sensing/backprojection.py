@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing._hull import (batched_hulls, clip_to_box, minkowski_rectangle,
                                polygon_area_centroid)
 from mgc.sensing.camera import (_HORIZON_EPS, MOUNT_DOWN, Camera, Uncertainty, check_points,
@@ -85,14 +85,14 @@ APPROXIMATION_NOTE = (
 
 def _check_uncertainty(uncertainty: Any) -> Uncertainty:
     if not isinstance(uncertainty, Uncertainty):
-        raise InvalidInstanceError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
+        raise InvalidArgumentError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
     return uncertainty
 
 
 def _check_yaw_samples(yaw_samples: Any) -> int:
     if isinstance(yaw_samples, bool) or not isinstance(yaw_samples, (int, np.integer)) \
             or yaw_samples < 2:
-        raise InvalidInstanceError("yaw_samples", yaw_samples, "must be an integer >= 2")
+        raise InvalidArgumentError("yaw_samples", yaw_samples, "must be an integer >= 2")
     return int(yaw_samples)
 
 
@@ -100,14 +100,14 @@ def _check_pixels(pixels: Any, field_name: str = "pixels") -> np.ndarray:
     try:
         a = np.asarray(pixels, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidInstanceError(field_name, pixels, "must be an array of numbers") from None
+        raise InvalidArgumentError(field_name, pixels, "must be an array of numbers") from None
     if a.ndim == 0 or a.shape[-1] != 2:
-        raise InvalidInstanceError(field_name, getattr(pixels, "shape", pixels),
+        raise InvalidArgumentError(field_name, getattr(pixels, "shape", pixels),
                                    "must have a last axis of 2 (column i, row j)")
     if not np.all(np.isfinite(a)):
-        raise InvalidInstanceError(field_name, "non-finite entry", "must be finite")
+        raise InvalidArgumentError(field_name, "non-finite entry", "must be finite")
     if np.any(a != np.floor(a)):
-        raise InvalidInstanceError(field_name, a[a != np.floor(a)][0],
+        raise InvalidArgumentError(field_name, a[a != np.floor(a)][0],
                                    "pixels are integer indices (quantise first)")
     return a
 
@@ -116,7 +116,7 @@ def quantise(uv: Any) -> np.ndarray:
     """The pixel ``floor(u), floor(v)`` (as integers) that a continuous image point falls in."""
     uv = np.asarray(uv, dtype=float)
     if not np.all(np.isfinite(uv)):
-        raise InvalidInstanceError("uv", "non-finite entry", "must be finite")
+        raise InvalidArgumentError("uv", "non-finite entry", "must be finite")
     return np.floor(uv).astype(np.int64)
 
 
@@ -128,7 +128,7 @@ def pixel_square(pixels: Any, delta_px: float = 0.0) -> np.ndarray:
     p = _check_pixels(pixels)
     d = float(delta_px)
     if not np.isfinite(d) or d < 0:
-        raise InvalidInstanceError("delta_px", delta_px, "must be finite and >= 0")
+        raise InvalidArgumentError("delta_px", delta_px, "must be finite and >= 0")
     lo, hi = p - d, p + 1.0 + d
     return np.stack([np.stack([lo[..., 0], hi[..., 1]], -1), hi,
                      np.stack([hi[..., 0], lo[..., 1]], -1), lo], axis=-2)
@@ -136,7 +136,7 @@ def pixel_square(pixels: Any, delta_px: float = 0.0) -> np.ndarray:
 
 def _raise_missed(poses: np.ndarray, hits: np.ndarray, what: str) -> None:
     bad = np.argwhere(~hits)[0]
-    raise InvalidInstanceError(
+    raise InvalidArgumentError(
         f"{what}[{', '.join(map(str, bad))}]" if bad.size else what,
         "ray at or above the horizon",
         "the ray does not meet the ground (it points at or above the horizon)")
@@ -154,7 +154,7 @@ def backproject_point(camera: Camera, poses: Any, uv: Any) -> np.ndarray:
     poses = check_poses(poses)
     uv = np.asarray(uv, dtype=float)
     if uv.ndim == 0 or uv.shape[-1] != 2 or not np.all(np.isfinite(uv)):
-        raise InvalidInstanceError("uv", getattr(uv, "shape", uv), "must be finite (..., 2)")
+        raise InvalidArgumentError("uv", getattr(uv, "shape", uv), "must be finite (..., 2)")
     pts, hits = ground_hits(camera, poses, uv)
     if not hits.all():
         _raise_missed(poses, hits, "uv")
@@ -200,7 +200,7 @@ class Regions:
         import shapely
 
         if not self.bounded[index]:
-            raise InvalidInstanceError("index", index, "this region is unbounded")
+            raise InvalidArgumentError("index", index, "this region is unbounded")
         return shapely.Polygon(self.vertices[index, : self.counts[index]])
 
     def distance_outside(self, points: Any) -> np.ndarray:
@@ -285,7 +285,7 @@ def _broadcast_pairs(poses: np.ndarray, other: np.ndarray, field_name: str
     try:
         shape = np.broadcast_shapes(poses.shape[:-1], other.shape[:-1])
     except ValueError:
-        raise InvalidInstanceError(field_name, other.shape,
+        raise InvalidArgumentError(field_name, other.shape,
                                    f"does not broadcast against poses {poses.shape}") from None
     P = np.broadcast_to(poses, shape + (6,)).reshape(-1, 6)
     O = np.broadcast_to(other, shape + other.shape[-1:]).reshape(-1, other.shape[-1])
@@ -301,7 +301,7 @@ def uncertainty_regions(camera: Camera, poses: Any, pixels: Any, uncertainty: Un
     Each region is the convex hull of the ground images of every pixel-square corner, for every
     corner of the position box and of the roll/pitch box and ``yaw_samples`` yaws across the
     yaw bound (see the module docstring and :data:`APPROXIMATION_NOTE` for the error).
-    ``on_unbounded`` is ``"raise"`` (an :class:`~mgc.errors.InvalidInstanceError` if some pose
+    ``on_unbounded`` is ``"raise"`` (an :class:`~mgc.errors.InvalidArgumentError` if some pose
     in the box sees part of the pixel square at or above the horizon) or ``"inf"`` (such a
     region gets area ``inf``, see :class:`Regions`).
 
@@ -311,13 +311,13 @@ def uncertainty_regions(camera: Camera, poses: Any, pixels: Any, uncertainty: Un
     u = _check_uncertainty(uncertainty)
     n_yaw = _check_yaw_samples(yaw_samples)
     if on_unbounded not in ("raise", "inf"):
-        raise InvalidInstanceError("on_unbounded", on_unbounded, "must be 'raise' or 'inf'")
+        raise InvalidArgumentError("on_unbounded", on_unbounded, "must be 'raise' or 'inf'")
     poses = check_poses(poses)
     pixels = _check_pixels(pixels)
     poses, pixels = _broadcast_pairs(poses, pixels, "pixels")
     if np.any(poses[:, 2] - u.z <= 0):
         bad = int(np.argmax(poses[:, 2] - u.z <= 0))
-        raise InvalidInstanceError("uncertainty.z", u.z,
+        raise InvalidArgumentError("uncertainty.z", u.z,
                                    f"reaches the ground from the estimated height "
                                    f"{poses[bad, 2]} (the height bound must stay below it)")
     verts, counts, areas, centroids, bounded = _region_core(
@@ -325,7 +325,7 @@ def uncertainty_regions(camera: Camera, poses: Any, pixels: Any, uncertainty: Un
     if not bounded.all():
         if on_unbounded == "raise":
             bad = int(np.argmin(bounded))
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 f"regions[{bad}]", {"pose": poses[bad].tolist(), "pixel": pixels[bad].tolist()},
                 "the uncertainty region is unbounded: some pose in the uncertainty box sees "
                 "part of the pixel square at or above the horizon")
@@ -374,7 +374,7 @@ def target_regions(camera: Camera, poses: Any, targets: Any, uncertainty: Uncert
     px, ok = nominal_pixels(camera, poses, targets)
     if not ok.all():
         bad = np.argwhere(~ok)[0]
-        raise InvalidInstanceError(f"targets[{', '.join(map(str, bad))}]", "not in view",
+        raise InvalidArgumentError(f"targets[{', '.join(map(str, bad))}]", "not in view",
                                    "the target is not in the image of its pose")
     return uncertainty_regions(camera, poses, px, uncertainty, yaw_samples=yaw_samples,
                                on_unbounded=on_unbounded)
@@ -404,7 +404,7 @@ def max_region_areas(camera: Camera, poses: Any, targets: Any, uncertainty: Unce
     nominal, ok = nominal_pixels(camera, poses, targets)
     if not ok.all():
         bad = int(np.argmin(ok))
-        raise InvalidInstanceError(f"targets[{bad}]", targets[bad, :2].tolist(),
+        raise InvalidArgumentError(f"targets[{bad}]", targets[bad, :2].tolist(),
                                    "the target is not in view of the estimated pose")
     b = u.pose_bounds()
     axes = [[-v, v] if v > 0 else [0.0] for v in b[:5]]
@@ -444,11 +444,11 @@ def dense_region(camera: Camera, pose: Any, pixel: Any, uncertainty: Uncertainty
     u = _check_uncertainty(uncertainty)
     pose = check_poses(pose).reshape(-1, 6)
     if pose.shape[0] != 1:
-        raise InvalidInstanceError("pose", pose.shape, "must be a single pose")
+        raise InvalidArgumentError("pose", pose.shape, "must be a single pose")
     pixel = _check_pixels(pixel).reshape(1, 2)
     for name, n in (("n_roll", n_roll), ("n_pitch", n_pitch), ("n_yaw", n_yaw)):
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise InvalidInstanceError(name, n, "must be a positive integer")
+            raise InvalidArgumentError(name, n, "must be a positive integer")
     grid = list(itertools.product(np.linspace(-u.roll, u.roll, n_roll) if n_roll > 1 else [0.0],
                                   np.linspace(-u.pitch, u.pitch, n_pitch) if n_pitch > 1 else [0.0],
                                   np.linspace(-u.yaw, u.yaw, n_yaw) if n_yaw > 1 else [0.0]))
@@ -460,6 +460,6 @@ def dense_region(camera: Camera, pose: Any, pixel: Any, uncertainty: Uncertainty
     verts, counts, _, _, bounded = _region_core(camera, poses, np.repeat(pixel, A, axis=0),
                                                 no_angles, np.zeros((1, 3)))
     if not bounded.all():
-        raise InvalidInstanceError("region", pixel.tolist(), "the uncertainty region is unbounded")
+        raise InvalidArgumentError("region", pixel.tolist(), "the uncertainty region is unbounded")
     polys = [shapely.Polygon(v[:c]) for v, c in zip(verts, counts)]
     return shapely.union_all(polys)

@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 
 __all__ = [
     "Camera",
@@ -76,9 +76,9 @@ def _finite_float(field_name: str, value: Any) -> float:
     try:
         out = float(value)
     except (TypeError, ValueError):
-        raise InvalidInstanceError(field_name, value, "must be a real number") from None
+        raise InvalidArgumentError(field_name, value, "must be a real number") from None
     if not math.isfinite(out):
-        raise InvalidInstanceError(field_name, value, "must be finite")
+        raise InvalidArgumentError(field_name, value, "must be finite")
     return out
 
 
@@ -109,21 +109,21 @@ class Camera:
         for name in ("width_px", "height_px"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise InvalidInstanceError(name, value, "must be a positive integer")
+                raise InvalidArgumentError(name, value, "must be a positive integer")
             object.__setattr__(self, name, int(value))
         try:
             K = np.array(self.K, dtype=float)
         except (TypeError, ValueError):
-            raise InvalidInstanceError("K", self.K, "must be a 3x3 array of numbers") from None
+            raise InvalidArgumentError("K", self.K, "must be a 3x3 array of numbers") from None
         if K.shape != (3, 3):
-            raise InvalidInstanceError("K", self.K, f"must have shape (3, 3), not {K.shape}")
+            raise InvalidArgumentError("K", self.K, f"must have shape (3, 3), not {K.shape}")
         if not np.all(np.isfinite(K)):
-            raise InvalidInstanceError("K", K.tolist(), "must be finite")
+            raise InvalidArgumentError("K", K.tolist(), "must be finite")
         if K[1, 0] != 0 or K[2, 0] != 0 or K[2, 1] != 0 or K[2, 2] != 1:
-            raise InvalidInstanceError(
+            raise InvalidArgumentError(
                 "K", K.tolist(), "must be upper triangular with K[2, 2] = 1")
         if K[0, 0] <= 0 or K[1, 1] <= 0:
-            raise InvalidInstanceError("K", K.tolist(), "focal lengths K[0,0], K[1,1] must be > 0")
+            raise InvalidArgumentError("K", K.tolist(), "focal lengths K[0,0], K[1,1] must be > 0")
         object.__setattr__(self, "K", _readonly(K))
 
     @classmethod
@@ -138,9 +138,9 @@ class Camera:
         """
         fov = _finite_float("fov_deg", fov_deg)
         if not 0.0 < fov < 180.0:
-            raise InvalidInstanceError("fov_deg", fov_deg, "must be in the open interval (0, 180)")
+            raise InvalidArgumentError("fov_deg", fov_deg, "must be in the open interval (0, 180)")
         if axis not in FOV_AXES:
-            raise InvalidInstanceError("axis", axis, f"must be one of {', '.join(FOV_AXES)}")
+            raise InvalidArgumentError("axis", axis, f"must be one of {', '.join(FOV_AXES)}")
         # Validate the size before using it.
         probe = cls(width_px, height_px, np.eye(3))
         w, h = probe.width_px, probe.height_px
@@ -230,7 +230,7 @@ class Pose:
         for name in ("x", "y", "z", "roll", "pitch", "yaw"):
             object.__setattr__(self, name, _finite_float(name, getattr(self, name)))
         if self.z <= 0:
-            raise InvalidInstanceError("z", self.z, "the camera height must be > 0")
+            raise InvalidArgumentError("z", self.z, "the camera height must be > 0")
 
     def as_array(self) -> np.ndarray:
         """``[x, y, z, roll, pitch, yaw]`` as a float array."""
@@ -240,7 +240,7 @@ class Pose:
     def from_array(cls, values: Any) -> "Pose":
         a = np.asarray(values, dtype=float).reshape(-1)
         if a.shape != (6,):
-            raise InvalidInstanceError("pose", values,
+            raise InvalidArgumentError("pose", values,
                                        "must have 6 entries x, y, z, roll, pitch, yaw")
         return cls(*a.tolist())
 
@@ -275,13 +275,13 @@ class Uncertainty:
         for name in ("pixels", "x", "y", "z", "roll", "pitch", "yaw"):
             value = _finite_float(name, getattr(self, name))
             if value < 0:
-                raise InvalidInstanceError(name, value, "an uncertainty bound must be >= 0")
+                raise InvalidArgumentError(name, value, "an uncertainty bound must be >= 0")
             object.__setattr__(self, name, value)
         for name in ("roll", "pitch"):
             if getattr(self, name) >= math.pi / 2:
-                raise InvalidInstanceError(name, getattr(self, name), "must be < pi/2")
+                raise InvalidArgumentError(name, getattr(self, name), "must be < pi/2")
         if self.yaw > math.pi:
-            raise InvalidInstanceError("yaw", self.yaw, "must be <= pi")
+            raise InvalidArgumentError("yaw", self.yaw, "must be <= pi")
 
     @classmethod
     def section_vii(cls) -> "Uncertainty":
@@ -350,20 +350,20 @@ def check_poses(poses: Any, field_name: str = "poses", *, ndim: int | None = Non
     try:
         a = np.asarray(poses, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidInstanceError(field_name, poses, "must be an array of numbers") from None
+        raise InvalidArgumentError(field_name, poses, "must be an array of numbers") from None
     if a.ndim == 0 or a.shape[-1] != 6:
-        raise InvalidInstanceError(field_name, getattr(poses, "shape", poses),
+        raise InvalidArgumentError(field_name, getattr(poses, "shape", poses),
                                    "must have a last axis of 6 (x, y, z, roll, pitch, yaw)")
     if ndim is not None and a.ndim != ndim:
-        raise InvalidInstanceError(field_name, a.shape, f"must have {ndim} dimensions")
+        raise InvalidArgumentError(field_name, a.shape, f"must have {ndim} dimensions")
     if not np.all(np.isfinite(a)):
         bad = np.argwhere(~np.isfinite(a))[0]
-        raise InvalidInstanceError(f"{field_name}[{', '.join(map(str, bad))}]",
+        raise InvalidArgumentError(f"{field_name}[{', '.join(map(str, bad))}]",
                                    float(a[tuple(bad)]), "must be finite")
     if np.any(a[..., 2] <= 0):
         bad = np.argwhere(a[..., 2] <= 0)[0]
         idx = ", ".join(map(str, bad))
-        raise InvalidInstanceError(f"{field_name}[{idx}{', ' if idx else ''}2]",
+        raise InvalidArgumentError(f"{field_name}[{idx}{', ' if idx else ''}2]",
                                    float(a[tuple(bad)][2]), "the camera height z must be > 0")
     return a
 
@@ -373,12 +373,12 @@ def check_points(points: Any, field_name: str = "points") -> np.ndarray:
     try:
         a = np.asarray(points, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidInstanceError(field_name, points, "must be an array of numbers") from None
+        raise InvalidArgumentError(field_name, points, "must be an array of numbers") from None
     if a.ndim == 0 or a.shape[-1] not in (2, 3):
-        raise InvalidInstanceError(field_name, getattr(points, "shape", points),
+        raise InvalidArgumentError(field_name, getattr(points, "shape", points),
                                    "must have a last axis of 2 (x, y on the ground) or 3")
     if not np.all(np.isfinite(a)):
-        raise InvalidInstanceError(field_name, "non-finite entry", "must be finite")
+        raise InvalidArgumentError(field_name, "non-finite entry", "must be finite")
     if a.shape[-1] == 2:
         a = np.concatenate([a, np.zeros(a.shape[:-1] + (1,))], axis=-1)
     return a

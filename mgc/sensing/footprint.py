@@ -3,7 +3,7 @@
 The footprint of a pose is the image rectangle ``[0, W] x [0, H]`` backprojected onto the
 ground ``z = 0``. A homography maps the rectangle to a convex quadrilateral as long as every
 image corner looks below the horizon; if only some do, the footprint is unbounded, and if none
-do the camera sees no ground. Both are errors here (:class:`mgc.errors.InvalidInstanceError`),
+do the camera sees no ground. Both are errors here (:class:`mgc.errors.InvalidArgumentError`),
 never a NaN. The in-view test does not need a bounded footprint: a ground point is in view when
 it is in front of the camera and projects inside the image.
 """
@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing.camera import (_HORIZON_EPS, Camera, camera_rotation, check_points,
                                 check_poses, pixel_rays, project)
 
@@ -56,7 +56,7 @@ def footprint_vertices(camera: Camera, poses: Any) -> np.ndarray:
     """Footprint quadrilaterals ``(..., 4, 2)`` (counter-clockwise seen from above) for poses
     ``(..., 6)``.
 
-    Raises :class:`~mgc.errors.InvalidInstanceError` when a pose sees no ground, or when part
+    Raises :class:`~mgc.errors.InvalidArgumentError` when a pose sees no ground, or when part
     of its image is at or above the horizon (the footprint is then unbounded).
 
     >>> from mgc.sensing.camera import Camera, Pose
@@ -72,10 +72,10 @@ def footprint_vertices(camera: Camera, poses: Any) -> np.ndarray:
         where = f"poses[{', '.join(map(str, bad))}]" if bad.size else "pose"
         value = poses[tuple(bad)].tolist()
         if not hits[tuple(bad)].any():
-            raise InvalidInstanceError(where, value,
+            raise InvalidArgumentError(where, value,
                                        "the camera sees no ground (it points at or above "
                                        "the horizon)")
-        raise InvalidInstanceError(where, value,
+        raise InvalidArgumentError(where, value,
                                    "part of the image is at or above the horizon, so the "
                                    "footprint is unbounded")
     return pts
@@ -87,7 +87,7 @@ def footprint(camera: Camera, pose: Any):
 
     v = footprint_vertices(camera, pose)
     if v.ndim != 2:
-        raise InvalidInstanceError("pose", np.shape(pose), "must be a single pose of 6 values")
+        raise InvalidArgumentError("pose", np.shape(pose), "must be a single pose of 6 values")
     return shapely.Polygon(v)
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing.backprojection import (DEFAULT_YAW_SAMPLES, max_region_areas,
                                         target_regions)
 from mgc.sensing.camera import (DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera, Pose,
@@ -82,12 +82,12 @@ def uncertainty_map(camera: Camera | None = None, pose: Pose | None = None,
     pose = Pose(0.0, 0.0, 5.0) if pose is None else pose
     uncertainty = SECTION_VII_UNCERTAINTY if uncertainty is None else uncertainty
     if not isinstance(pose, Pose):
-        raise InvalidInstanceError("pose", pose, "must be an mgc.sensing.Pose")
+        raise InvalidArgumentError("pose", pose, "must be an mgc.sensing.Pose")
     if statistic not in MAP_STATISTICS:
-        raise InvalidInstanceError("statistic", statistic,
+        raise InvalidArgumentError("statistic", statistic,
                                    f"must be one of {', '.join(MAP_STATISTICS)}")
     if isinstance(grid, bool) or not isinstance(grid, (int, np.integer)) or not 2 <= grid <= 400:
-        raise InvalidInstanceError("grid", grid, "must be an integer in [2, 400]")
+        raise InvalidArgumentError("grid", grid, "must be an integer in [2, 400]")
     p = pose.as_array()
     fp = footprint_vertices(camera, p)
     lo, hi = fp.min(axis=0), fp.max(axis=0)

@@ -32,7 +32,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing.backprojection import (DEFAULT_YAW_SAMPLES, nominal_pixels,
                                         uncertainty_regions)
 from mgc.sensing.camera import (DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera, Uncertainty,
@@ -119,19 +119,19 @@ def _check_targets(targets: Any, T: int) -> np.ndarray:
     try:
         a = np.asarray(targets, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidInstanceError("targets", targets, "must be an array of numbers") from None
+        raise InvalidArgumentError("targets", targets, "must be an array of numbers") from None
     if a.ndim == 2 and a.shape[1] == 2:
         a = np.broadcast_to(a, (T,) + a.shape)
     elif a.ndim == 3 and a.shape[2] == 2:
         if a.shape[0] != T:
-            raise InvalidInstanceError("targets", a.shape,
+            raise InvalidArgumentError("targets", a.shape,
                                        f"predicted positions must have T = {T} instants "
                                        "(the second axis of poses)")
     else:
-        raise InvalidInstanceError("targets", a.shape,
+        raise InvalidArgumentError("targets", a.shape,
                                    "must have shape (n, 2) (static) or (T, n, 2) (predicted)")
     if not np.all(np.isfinite(a)):
-        raise InvalidInstanceError("targets", "non-finite entry", "must be finite")
+        raise InvalidArgumentError("targets", "non-finite entry", "must be finite")
     return np.concatenate([a, np.zeros(a.shape[:-1] + (1,))], axis=-1)
 
 
@@ -146,7 +146,7 @@ def trajectory_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, *,
         one of :data:`QUALITY_FUNCTIONS` (``"inverse-area"``, ``"inverse-distance"``,
         ``"inverse-min-distance"``, ``"binary-footprint"``); see the module docstring for how
         each aggregates over the instants. An unknown kind is a ``ValueError``
-        (:class:`~mgc.errors.InvalidInstanceError`) naming the known ones.
+        (:class:`~mgc.errors.InvalidArgumentError`) naming the known ones.
     poses
         ``(c, T, 6)``: trajectory ``x`` at instant ``t`` is ``(x, y, z, roll, pitch, yaw)``
         (conventions in :mod:`mgc.sensing.camera`); heights must be ``> 0`` and every pose
@@ -171,18 +171,18 @@ def trajectory_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, *,
            [0.   , 0.447]])
     """
     if not isinstance(kind, str) or kind not in QUALITY_FUNCTIONS:
-        raise InvalidInstanceError("kind", kind,
+        raise InvalidArgumentError("kind", kind,
                                    f"unknown quality kind; known: {', '.join(quality_kinds())}")
     camera = DEFAULT_CAMERA if camera is None else camera
     if not isinstance(camera, Camera):
-        raise InvalidInstanceError("camera", camera, "must be an mgc.sensing.Camera")
+        raise InvalidArgumentError("camera", camera, "must be an mgc.sensing.Camera")
     uncertainty = SECTION_VII_UNCERTAINTY if uncertainty is None else uncertainty
     if not isinstance(uncertainty, Uncertainty):
-        raise InvalidInstanceError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
+        raise InvalidArgumentError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
     poses = check_poses(poses, "poses", ndim=3)
     c, T, _ = poses.shape
     if T < 1:
-        raise InvalidInstanceError("poses", poses.shape, "need at least one instant (T >= 1)")
+        raise InvalidArgumentError("poses", poses.shape, "need at least one instant (T >= 1)")
     tg = _check_targets(targets, T)  # (T, n, 3)
     n = tg.shape[1]
     if c == 0 or n == 0:
@@ -190,7 +190,7 @@ def trajectory_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, *,
     ground = sees_ground(camera, poses)
     if not ground.all():
         bad = np.argwhere(~ground)[0]
-        raise InvalidInstanceError(f"poses[{bad[0]}, {bad[1]}]", poses[bad[0], bad[1]].tolist(),
+        raise InvalidArgumentError(f"poses[{bad[0]}, {bad[1]}]", poses[bad[0], bad[1]].tolist(),
                                    "the camera sees no ground (it points at or above the "
                                    "horizon; angles are in radians)")
     visible = in_view(camera, poses[:, :, None, :], tg[None])  # (c, T, n)
@@ -206,5 +206,5 @@ def instant_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, **kwarg
     instant: :func:`trajectory_qualities` with ``T = 1``."""
     poses = np.asarray(poses, dtype=float)
     if poses.ndim != 2:
-        raise InvalidInstanceError("poses", poses.shape, "must have shape (m, 6)")
+        raise InvalidArgumentError("poses", poses.shape, "must have shape (m, 6)")
     return trajectory_qualities(kind, poses[:, None, :], targets, **kwargs)

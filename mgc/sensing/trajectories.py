@@ -13,7 +13,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing.camera import Pose, check_poses
 
 __all__ = ["candidate_trajectories", "candidate_labels"]
@@ -23,9 +23,9 @@ def _positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise InvalidInstanceError(name, value, "must be a real number") from None
+        raise InvalidArgumentError(name, value, "must be a real number") from None
     if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise InvalidInstanceError(name, value, "must be finite and " + (">= 0" if allow_zero
+        raise InvalidArgumentError(name, value, "must be finite and " + (">= 0" if allow_zero
                                                                           else "> 0"))
     return v
 
@@ -34,24 +34,24 @@ def _check(start: Any, speed: Any, duration: Any, steps: Any, directions: Any,
            climb_rates: Sequence[float], z_limits: tuple[float, float]):
     start = check_poses(start.as_array() if isinstance(start, Pose) else start, "start")
     if start.shape != (6,):
-        raise InvalidInstanceError("start", start.shape, "must be one pose of 6 values")
+        raise InvalidArgumentError("start", start.shape, "must be one pose of 6 values")
     speed = _positive("speed", speed, allow_zero=True)
     duration = _positive("duration", duration)
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 2:
-        raise InvalidInstanceError("steps", steps, "must be an integer >= 2")
+        raise InvalidArgumentError("steps", steps, "must be an integer >= 2")
     if isinstance(directions, bool) or not isinstance(directions, (int, np.integer)) \
             or directions < 0:
-        raise InvalidInstanceError("directions", directions, "must be an integer >= 0")
+        raise InvalidArgumentError("directions", directions, "must be an integer >= 0")
     try:
         rates = [float(r) for r in climb_rates]
     except (TypeError, ValueError):
-        raise InvalidInstanceError("climb_rates", climb_rates, "must be numbers") from None
+        raise InvalidArgumentError("climb_rates", climb_rates, "must be numbers") from None
     if not rates or not all(math.isfinite(r) for r in rates):
-        raise InvalidInstanceError("climb_rates", climb_rates, "must be a non-empty list of "
+        raise InvalidArgumentError("climb_rates", climb_rates, "must be a non-empty list of "
                                    "finite vertical speeds (m/s)")
     lo, hi = (_positive("z_limits[0]", z_limits[0]), _positive("z_limits[1]", z_limits[1]))
     if lo > hi:
-        raise InvalidInstanceError("z_limits", z_limits, "must satisfy z_min <= z_max")
+        raise InvalidArgumentError("z_limits", z_limits, "must satisfy z_min <= z_max")
     return start, speed, duration, int(steps), int(directions), rates, lo, hi
 
 

@@ -48,7 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 
 __all__ = [
     "VIEW_RTOL",
@@ -76,20 +76,20 @@ VIEW_RTOL = 1e-12
 def check_geometry(z_min: float, phi: float) -> tuple[float, float]:
     """Validate ``z_min > 0`` and ``0 < phi < pi/2``; return them as floats.
 
-    Raises :class:`mgc.errors.InvalidInstanceError` naming the field and value otherwise.
+    Raises :class:`mgc.errors.InvalidArgumentError` naming the field and value otherwise.
     """
     try:
         z = float(z_min)
     except (TypeError, ValueError):
-        raise InvalidInstanceError("z_min", z_min, "must be a real number > 0") from None
+        raise InvalidArgumentError("z_min", z_min, "must be a real number > 0") from None
     try:
         f = float(phi)
     except (TypeError, ValueError):
-        raise InvalidInstanceError("phi", phi, "must be a real number in (0, pi/2)") from None
+        raise InvalidArgumentError("phi", phi, "must be a real number in (0, pi/2)") from None
     if not (math.isfinite(z) and z > 0):
-        raise InvalidInstanceError("z_min", z_min, "must be a finite number > 0")
+        raise InvalidArgumentError("z_min", z_min, "must be a finite number > 0")
     if not (0 < f < math.pi / 2):
-        raise InvalidInstanceError(
+        raise InvalidArgumentError(
             "phi", phi, "must satisfy 0 < phi < pi/2 (the half-angle of view, in radians)"
         )
     return z, f
@@ -98,13 +98,13 @@ def check_geometry(z_min: float, phi: float) -> tuple[float, float]:
 def _positions(positions: ArrayLike, field: str = "positions") -> NDArray[np.float64]:
     p = np.asarray(positions, dtype=float).reshape(-1)
     if not np.all(np.isfinite(p)):
-        raise InvalidInstanceError(field, positions, "must be finite numbers")
+        raise InvalidArgumentError(field, positions, "must be finite numbers")
     return p
 
 
 def _check_k(k: int) -> int:
     if isinstance(k, bool) or int(k) != k or k < 1:
-        raise InvalidInstanceError("k", k, "must be an integer >= 1")
+        raise InvalidArgumentError("k", k, "must be an integer >= 1")
     return int(k)
 
 
@@ -124,7 +124,7 @@ def camera_quality(
     z_min, phi = check_geometry(z_min, phi)
     p, c, z = (np.asarray(a, dtype=float) for a in (p, c, z))
     if np.any(z < z_min):
-        raise InvalidInstanceError("z", z.tolist(), f"altitudes must be >= z_min = {z_min}")
+        raise InvalidArgumentError("z", z.tolist(), f"altitudes must be >= z_min = {z_min}")
     dx = np.abs(p - c)
     seen = dx <= z * math.tan(phi) * (1.0 + VIEW_RTOL)
     with np.errstate(divide="ignore"):
@@ -206,7 +206,7 @@ def best_pose(
     z_min, phi = check_geometry(z_min, phi)
     p = _positions(group, "group")
     if p.size == 0:
-        raise InvalidInstanceError("group", group, "must contain at least one position")
+        raise InvalidArgumentError("group", group, "must contain at least one position")
     a, b = float(p.min()), float(p.max())
     return (a + b) / 2.0, max(z_min, (b - a) / (2.0 * math.tan(phi)))
 

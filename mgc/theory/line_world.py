@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from mgc.errors import InvalidInstanceError, ProblemTooLargeError
+from mgc.errors import InvalidArgumentError, ProblemTooLargeError
 from mgc.theory.geometry import optimal_placement, q_star, radius_quality, tracking_quality
 from mgc.theory.theorem1 import LineInstance
 
@@ -148,7 +148,7 @@ class _Online(Tracker):
 
     def __init__(self, steps: int = 400):
         if int(steps) != steps or steps < 1:
-            raise InvalidInstanceError("steps", steps, "must be an integer >= 1")
+            raise InvalidArgumentError("steps", steps, "must be an integer >= 1")
         self.steps = int(steps)
 
     @abstractmethod
@@ -232,7 +232,7 @@ class OfflineDPTracker(Tracker):
 
     def __init__(self, steps: int = 30, max_states: int = 60_000_000):
         if int(steps) != steps or steps < 1:
-            raise InvalidInstanceError("steps", steps, "must be an integer >= 1")
+            raise InvalidArgumentError("steps", steps, "must be an integer >= 1")
         self.steps = int(steps)
         self.max_states = int(max_states)
 
@@ -307,7 +307,7 @@ def simulate(
     if horizon is None:
         horizon = 1.25 * instance.tau
     if not (math.isfinite(horizon) and horizon > 0):
-        raise InvalidInstanceError("horizon", horizon, "must be a finite number > 0")
+        raise InvalidArgumentError("horizon", horizon, "must be a finite number > 0")
     return tracker.plan(instance, float(horizon))
 
 

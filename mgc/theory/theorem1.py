@@ -49,7 +49,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.theory.geometry import check_geometry, group_quality, pair_quality_bound, q_star
 
 __all__ = [
@@ -74,7 +74,7 @@ def _real(name: str, value: Any) -> float:
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise InvalidInstanceError(name, value, "must be a real number") from None
+        raise InvalidArgumentError(name, value, "must be a real number") from None
     return x
 
 
@@ -83,15 +83,15 @@ def check_parameters(
 ) -> tuple[float, float, float, float, float]:
     """Validate ``0 < alpha <= 1``, ``beta > 0``, ``z_min > 0``, ``0 < phi < pi/2``, ``v > 0``.
 
-    Raises :class:`mgc.errors.InvalidInstanceError` naming the field and value.
+    Raises :class:`mgc.errors.InvalidArgumentError` naming the field and value.
     """
     a, b, s = _real("alpha", alpha), _real("beta", beta), _real("v", v)
     if not (0 < a <= 1):
-        raise InvalidInstanceError("alpha", alpha, "must satisfy 0 < alpha <= 1")
+        raise InvalidArgumentError("alpha", alpha, "must satisfy 0 < alpha <= 1")
     if not (math.isfinite(b) and b > 0):
-        raise InvalidInstanceError("beta", beta, "must be a finite number > 0")
+        raise InvalidArgumentError("beta", beta, "must be a finite number > 0")
     if not (math.isfinite(s) and s > 0):
-        raise InvalidInstanceError("v", v, "must be a finite number > 0")
+        raise InvalidArgumentError("v", v, "must be a finite number > 0")
     z, f = check_geometry(z_min, phi)
     return a, b, z, f, s
 
@@ -170,7 +170,7 @@ class LineInstance:
         for name in ("d12", "d23"):
             value = _real(name, getattr(self, name))
             if not (math.isfinite(value) and value > 0):
-                raise InvalidInstanceError(name, getattr(self, name), "must be a finite number > 0")
+                raise InvalidArgumentError(name, getattr(self, name), "must be a finite number > 0")
 
     k: int = field(default=K_ROBOTS, init=False)
 
@@ -309,7 +309,7 @@ def construct(
     a, b, z, f, s = check_parameters(alpha, beta, z_min=z_min, phi=phi, v=v)
     m = _real("margin", margin)
     if not (math.isfinite(m) and m > 0):
-        raise InvalidInstanceError("margin", margin, "must be a finite number > 0")
+        raise InvalidArgumentError("margin", margin, "must be a finite number > 0")
     d12 = (1.0 + m) * max(d12_lower_bound(a, z_min=z, phi=f), regime_d12(z_min=z, phi=f))
     d23 = (1.0 + m) * max(d23_lower_bound(a, b, d12, z_min=z, phi=f, v=s), d12)
     return LineInstance(a, b, d12, d23, z_min=z, phi=f, v=s, margin=m)

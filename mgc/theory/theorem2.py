@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 
 __all__ = [
     "CodeBook",
@@ -63,7 +63,7 @@ class CodeBook:
     def __init__(self, n: int, values: Sequence[int] = (0, 1, 2)):
         vals = sorted(int(v) for v in values)
         if n < 1 or not vals or vals[0] < 0 or len(set(vals)) != len(vals):
-            raise InvalidInstanceError("values", values, "must be distinct integers >= 0, n >= 1")
+            raise InvalidArgumentError("values", values, "must be distinct integers >= 0, n >= 1")
         self.n = int(n)
         self.values = tuple(vals)
         base = len(vals)
@@ -383,9 +383,9 @@ def tight_qualities(eps: float = 0.0, copies: int = 1) -> NDArray[np.float64]:
     ``f(G) = 1 + eps``, while ``OPT = 2`` (A on b, B on a). Shape ``(2 copies, 2, 2 copies)``.
     """
     if not (0 <= eps < 1):
-        raise InvalidInstanceError("eps", eps, "must satisfy 0 <= eps < 1")
+        raise InvalidArgumentError("eps", eps, "must satisfy 0 <= eps < 1")
     if int(copies) != copies or copies < 1:
-        raise InvalidInstanceError("copies", copies, "must be an integer >= 1")
+        raise InvalidArgumentError("copies", copies, "must be an integer >= 1")
     c = int(copies)
     q = np.zeros((2 * c, 2, 2 * c))
     for i in range(c):

@@ -10,7 +10,7 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing import (APPROXIMATION_NOTE, DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera,
                          Pose, Uncertainty, backproject_pixel, backproject_point, dense_region,
                          max_region_areas, nominal_pixels, pixel_square, project, quantise,
@@ -45,11 +45,11 @@ def test_quantise_and_pixel_square():
     assert quantise([[3.7, 2.0], [-0.5, 9.99]]).tolist() == [[3, 2], [-1, 9]]
     sq = pixel_square([10, 20], 5)
     np.testing.assert_allclose(sq, [[5, 26], [16, 26], [16, 15], [5, 15]])
-    with pytest.raises(InvalidInstanceError, match="integer"):
+    with pytest.raises(InvalidArgumentError, match="integer"):
         pixel_square([10.5, 20], 5)
-    with pytest.raises(InvalidInstanceError, match="delta_px"):
+    with pytest.raises(InvalidArgumentError, match="delta_px"):
         pixel_square([10, 20], -1)
-    with pytest.raises(InvalidInstanceError):
+    with pytest.raises(InvalidArgumentError):
         quantise([np.nan, 1.0])
 
 
@@ -77,9 +77,9 @@ def test_pixel_square_backprojection_contains_its_points(z, roll, pitch, yaw, i,
 def test_ray_above_horizon_is_an_error():
     p = Pose(0, 0, 1, pitch=math.radians(80)).as_array()  # looking far back
     assert np.isfinite(backproject_point(CAM, p, [320, 0])).all()  # image top: below
-    with pytest.raises(InvalidInstanceError, match="horizon"):
+    with pytest.raises(InvalidArgumentError, match="horizon"):
         backproject_point(CAM, p, [320, 479])  # image bottom: above the horizon
-    with pytest.raises(InvalidInstanceError, match="horizon"):
+    with pytest.raises(InvalidArgumentError, match="horizon"):
         backproject_pixel(CAM, p, [320, 470], 5)
 
 
@@ -180,7 +180,7 @@ def test_broadcasting_and_shapes():
     pixels = np.array([[0, 0], [100, 100]])
     r = uncertainty_regions(CAM, poses, pixels, U7)
     assert r.areas.shape == (6,) and r.centroids.shape == (6, 2)
-    with pytest.raises(InvalidInstanceError, match="broadcast"):
+    with pytest.raises(InvalidArgumentError, match="broadcast"):
         uncertainty_regions(CAM, np.zeros((3, 6)) + [0, 0, 2, 0, 0, 0], np.zeros((2, 2)), U7)
 
 
@@ -188,28 +188,28 @@ def test_unbounded_region():
     p = np.array([0.0, 0.0, 2.0, 0.0, math.radians(65), 0.0])  # tilted towards the horizon
     px = [320, 479]  # the image bottom looks back, 1.6 degrees below the horizon
     assert np.isfinite(backproject_pixel(CAM, p, px, 5)).all()  # the estimate alone is fine
-    with pytest.raises(InvalidInstanceError, match="unbounded"):
+    with pytest.raises(InvalidArgumentError, match="unbounded"):
         uncertainty_regions(CAM, p, px, U7)
     r = uncertainty_regions(CAM, p, px, U7, on_unbounded="inf")
     assert not r.bounded[0] and r.areas[0] == np.inf
     assert np.isfinite(r.centroids).all()
-    with pytest.raises(InvalidInstanceError, match="unbounded"):
+    with pytest.raises(InvalidArgumentError, match="unbounded"):
         r.polygon(0)
 
 
 def test_region_argument_errors():
     p = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.0])
-    with pytest.raises(InvalidInstanceError, match="uncertainty.z"):
+    with pytest.raises(InvalidArgumentError, match="uncertainty.z"):
         uncertainty_regions(CAM, [0, 0, 0.04, 0, 0, 0], [0, 0], U7)
-    with pytest.raises(InvalidInstanceError, match="yaw_samples"):
+    with pytest.raises(InvalidArgumentError, match="yaw_samples"):
         uncertainty_regions(CAM, p, [0, 0], U7, yaw_samples=1)
-    with pytest.raises(InvalidInstanceError, match="uncertainty"):
+    with pytest.raises(InvalidArgumentError, match="uncertainty"):
         uncertainty_regions(CAM, p, [0, 0], 5)
-    with pytest.raises(InvalidInstanceError, match="on_unbounded"):
+    with pytest.raises(InvalidArgumentError, match="on_unbounded"):
         uncertainty_regions(CAM, p, [0, 0], U7, on_unbounded="nan")
-    with pytest.raises(InvalidInstanceError, match="pixels"):
+    with pytest.raises(InvalidArgumentError, match="pixels"):
         uncertainty_regions(CAM, p, [np.nan, 0], U7)
-    with pytest.raises(InvalidInstanceError, match="z must be > 0"):
+    with pytest.raises(InvalidArgumentError, match="z must be > 0"):
         uncertainty_regions(CAM, [0, 0, -1, 0, 0, 0], [0, 0], U7)
 
 
@@ -226,7 +226,7 @@ def test_target_regions_use_the_nominal_pixel():
     r = target_regions(CAM, p, t, U7)
     np.testing.assert_allclose(r.areas, uncertainty_regions(CAM, p, px, U7).areas)
     assert r.contains(t).all()
-    with pytest.raises(InvalidInstanceError, match="not in view"):
+    with pytest.raises(InvalidArgumentError, match="not in view"):
         target_regions(CAM, p, [[50.0, 0.0]], U7)
 
 
@@ -249,15 +249,15 @@ def test_max_region_area_bounds_every_possible_measurement():
 
 
 def test_max_region_area_requires_a_visible_target():
-    with pytest.raises(InvalidInstanceError, match="not in view"):
+    with pytest.raises(InvalidArgumentError, match="not in view"):
         max_region_areas(CAM, [0, 0, 1, 0, 0, 0], [[10.0, 10.0]], U7)
 
 
 def test_dense_region_argument_errors():
     p = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.0])
-    with pytest.raises(InvalidInstanceError, match="n_yaw"):
+    with pytest.raises(InvalidArgumentError, match="n_yaw"):
         dense_region(CAM, p, [0, 0], U7, n_yaw=0)
-    with pytest.raises(InvalidInstanceError, match="single pose"):
+    with pytest.raises(InvalidArgumentError, match="single pose"):
         dense_region(CAM, np.stack([p, p]), [0, 0], U7)
 
 

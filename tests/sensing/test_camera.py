@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing import (DEFAULT_CAMERA, MOUNT_DOWN, SECTION_VII_UNCERTAINTY, Camera, Pose,
                          Uncertainty, backproject_point, camera_rotation, pixel_rays, project,
                          rotation_matrix)
@@ -60,23 +60,23 @@ def test_default_camera_is_documented():
 
 @pytest.mark.parametrize("fov", [0.0, 180.0, -10.0, 200.0, float("nan"), float("inf"), "x"])
 def test_bad_fov_is_a_clear_error(fov):
-    with pytest.raises(InvalidInstanceError, match="fov_deg"):
+    with pytest.raises(InvalidArgumentError, match="fov_deg"):
         Camera.from_fov(640, 480, fov)
 
 
 def test_bad_camera_arguments():
-    with pytest.raises(InvalidInstanceError, match="axis"):
+    with pytest.raises(InvalidArgumentError, match="axis"):
         Camera.from_fov(640, 480, 60, axis="sideways")
     for w in (0, -3, 2.5, True, "640"):
-        with pytest.raises(InvalidInstanceError, match="width_px"):
+        with pytest.raises(InvalidArgumentError, match="width_px"):
             Camera(w, 480, np.eye(3))
-    with pytest.raises(InvalidInstanceError, match="K"):
+    with pytest.raises(InvalidArgumentError, match="K"):
         Camera(640, 480, np.eye(2))
-    with pytest.raises(InvalidInstanceError, match="K"):
+    with pytest.raises(InvalidArgumentError, match="K"):
         Camera(640, 480, [[0, 0, 1], [0, 1, 1], [0, 0, 1]])
-    with pytest.raises(InvalidInstanceError, match="K"):
+    with pytest.raises(InvalidArgumentError, match="K"):
         Camera(640, 480, [[1, 0, 1], [0, 1, 1], [0, 0, 2]])
-    with pytest.raises(InvalidInstanceError, match="K"):
+    with pytest.raises(InvalidArgumentError, match="K"):
         Camera(640, 480, [[np.nan, 0, 1], [0, 1, 1], [0, 0, 1]])
 
 
@@ -96,31 +96,31 @@ def test_explicit_K_and_read_only():
 
 @pytest.mark.parametrize("z", [0.0, -1.0])
 def test_height_must_be_positive(z):
-    with pytest.raises(InvalidInstanceError, match="z"):
+    with pytest.raises(InvalidArgumentError, match="z"):
         Pose(0, 0, z)
 
 
 def test_pose_rejects_nan_and_round_trips():
-    with pytest.raises(InvalidInstanceError, match="yaw"):
+    with pytest.raises(InvalidArgumentError, match="yaw"):
         Pose(0, 0, 1, 0, 0, float("nan"))
     p = Pose(1, 2, 3, 0.1, 0.2, 0.3)
     assert Pose.from_array(p.as_array()) == p
-    with pytest.raises(InvalidInstanceError):
+    with pytest.raises(InvalidArgumentError):
         Pose.from_array([1, 2, 3])
 
 
 @pytest.mark.parametrize("field", ["pixels", "x", "y", "z", "roll", "pitch", "yaw"])
 def test_negative_bounds_are_errors(field):
-    with pytest.raises(InvalidInstanceError, match=field):
+    with pytest.raises(InvalidArgumentError, match=field):
         Uncertainty(**{field: -0.01})
-    with pytest.raises(InvalidInstanceError, match=field):
+    with pytest.raises(InvalidArgumentError, match=field):
         Uncertainty(**{field: float("nan")})
 
 
 def test_angle_bound_limits_and_section_vii():
-    with pytest.raises(InvalidInstanceError, match="roll"):
+    with pytest.raises(InvalidArgumentError, match="roll"):
         Uncertainty(roll=math.pi / 2)
-    with pytest.raises(InvalidInstanceError, match="yaw"):
+    with pytest.raises(InvalidArgumentError, match="yaw"):
         Uncertainty(yaw=4.0)
     u = SECTION_VII_UNCERTAINTY
     assert (u.pixels, u.x, u.y, u.z) == (5.0, 0.05, 0.05, 0.05)
@@ -191,11 +191,11 @@ def test_pixel_rays_and_camera_rotation_shapes():
 
 
 def test_project_validates_input():
-    with pytest.raises(InvalidInstanceError, match="poses"):
+    with pytest.raises(InvalidArgumentError, match="poses"):
         project(CAM, [0, 0, 1, 0, 0], [0, 0])
-    with pytest.raises(InvalidInstanceError, match="poses"):
+    with pytest.raises(InvalidArgumentError, match="poses"):
         project(CAM, [0, 0, np.nan, 0, 0, 0], [0, 0])
-    with pytest.raises(InvalidInstanceError, match="z must be > 0"):
+    with pytest.raises(InvalidArgumentError, match="z must be > 0"):
         project(CAM, [0, 0, 0, 0, 0, 0], [0, 0])
-    with pytest.raises(InvalidInstanceError, match="points"):
+    with pytest.raises(InvalidArgumentError, match="points"):
         project(CAM, [0, 0, 1, 0, 0, 0], [0, 0, 0, 0])

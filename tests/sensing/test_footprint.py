@@ -10,7 +10,7 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing import (Camera, Pose, footprint, footprint_vertices, in_view, project,
                          sees_ground)
 
@@ -77,31 +77,31 @@ def test_point_behind_or_far_is_not_in_view():
 def test_camera_above_the_horizon_is_an_error():
     up = Pose(0, 0, 2, roll=math.pi).as_array()  # upside down: sees only sky
     assert not sees_ground(CAM, up)
-    with pytest.raises(InvalidInstanceError, match="sees no ground"):
+    with pytest.raises(InvalidArgumentError, match="sees no ground"):
         footprint_vertices(CAM, up)
     sideways = Pose(0, 0, 2, roll=math.radians(80)).as_array()  # part of the image is sky
     assert sees_ground(CAM, sideways)
-    with pytest.raises(InvalidInstanceError, match="unbounded"):
+    with pytest.raises(InvalidArgumentError, match="unbounded"):
         footprint(CAM, sideways)
     horizon = Pose(0, 0, 2, pitch=math.pi / 2).as_array()  # optical axis on the horizon
-    with pytest.raises(InvalidInstanceError, match="horizon"):
+    with pytest.raises(InvalidArgumentError, match="horizon"):
         footprint_vertices(CAM, horizon)
 
 
 def test_batch_error_names_the_pose():
     poses = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, math.pi, 0, 0]], float)
-    with pytest.raises(InvalidInstanceError, match=r"poses\[1\]"):
+    with pytest.raises(InvalidArgumentError, match=r"poses\[1\]"):
         footprint_vertices(CAM, poses)
 
 
 @pytest.mark.parametrize("z", [0.0, -2.0, float("nan")])
 def test_bad_heights(z):
-    with pytest.raises(InvalidInstanceError):
+    with pytest.raises(InvalidArgumentError):
         footprint_vertices(CAM, [0, 0, z, 0, 0, 0])
-    with pytest.raises(InvalidInstanceError):
+    with pytest.raises(InvalidArgumentError):
         in_view(CAM, [0, 0, z, 0, 0, 0], [0, 0])
 
 
 def test_footprint_needs_one_pose():
-    with pytest.raises(InvalidInstanceError, match="single pose"):
+    with pytest.raises(InvalidArgumentError, match="single pose"):
         footprint(CAM, np.zeros((2, 6)) + [0, 0, 1, 0, 0, 0])

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing import (Camera, Pose, Uncertainty, plot_uncertainty_map, uncertainty_map)
 
 
@@ -39,5 +39,5 @@ def test_map_to_dict_is_json_and_plot_writes_a_png(tmp_path):
                                                                   "statistic"),
                                           ({"pose": (0, 0, 5)}, "pose")])
 def test_bad_map_arguments(kwargs, field):
-    with pytest.raises(InvalidInstanceError, match=field):
+    with pytest.raises(InvalidArgumentError, match=field):
         uncertainty_map(**kwargs)

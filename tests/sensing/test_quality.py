@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing import (DEFAULT_CAMERA, QUALITY_FUNCTIONS, SECTION_VII_UNCERTAINTY, Camera,
                          Uncertainty, in_view, instant_qualities, quality_kinds,
                          target_regions, trajectory_qualities)
@@ -121,9 +121,9 @@ def test_camera_and_uncertainty_arguments():
     wide = Camera.from_fov(640, 480, 120)
     assert trajectory_qualities("binary-footprint", poses, [[0.0, 3.0]], camera=wide)[0, 0] == 1
     assert trajectory_qualities("binary-footprint", poses, [[0.0, 3.0]])[0, 0] == 0
-    with pytest.raises(InvalidInstanceError, match="camera"):
+    with pytest.raises(InvalidArgumentError, match="camera"):
         trajectory_qualities("inverse-area", poses, t, camera="gopro")
-    with pytest.raises(InvalidInstanceError, match="uncertainty"):
+    with pytest.raises(InvalidArgumentError, match="uncertainty"):
         trajectory_qualities("inverse-area", poses, t, uncertainty=0.1)
 
 
@@ -144,27 +144,27 @@ def test_empty_inputs():
 
 def test_bad_inputs_are_clear_errors():
     good = np.zeros((2, 3, 6)) + [0, 0, 2, 0, 0, 0]
-    with pytest.raises(InvalidInstanceError, match="poses"):
+    with pytest.raises(InvalidArgumentError, match="poses"):
         trajectory_qualities("inverse-area", good[0], [[0, 0]])  # (T, 6): missing the c axis
     bad = good.copy()
     bad[1, 2, 2] = 0.0
-    with pytest.raises(InvalidInstanceError, match=r"poses\[1, 2, 2\].*> 0"):
+    with pytest.raises(InvalidArgumentError, match=r"poses\[1, 2, 2\].*> 0"):
         trajectory_qualities("inverse-distance", bad, [[0, 0]])
     bad[1, 2, 2] = np.nan
-    with pytest.raises(InvalidInstanceError, match="finite"):
+    with pytest.raises(InvalidArgumentError, match="finite"):
         trajectory_qualities("inverse-distance", bad, [[0, 0]])
-    with pytest.raises(InvalidInstanceError, match="T = 3"):
+    with pytest.raises(InvalidArgumentError, match="T = 3"):
         trajectory_qualities("inverse-distance", good, np.zeros((4, 5, 2)))
-    with pytest.raises(InvalidInstanceError, match="targets"):
+    with pytest.raises(InvalidArgumentError, match="targets"):
         trajectory_qualities("inverse-distance", good, np.zeros((5, 3)))
-    with pytest.raises(InvalidInstanceError, match="targets"):
+    with pytest.raises(InvalidArgumentError, match="targets"):
         trajectory_qualities("inverse-distance", good, [[np.inf, 0.0]])
 
 
 def test_pose_that_sees_no_ground_is_an_error():
     poses = np.zeros((2, 2, 6)) + [0, 0, 2, 0, 0, 0]
     poses[1, 1, 3] = 3.0  # roll in radians: upside down (e.g. degrees passed by mistake)
-    with pytest.raises(InvalidInstanceError, match=r"poses\[1, 1\].*sees no ground"):
+    with pytest.raises(InvalidArgumentError, match=r"poses\[1, 1\].*sees no ground"):
         trajectory_qualities("binary-footprint", poses, [[0.0, 0.0]])
 
 
@@ -172,5 +172,5 @@ def test_instant_qualities_is_one_instant():
     poses, targets = _scene(4, T=1)
     np.testing.assert_allclose(instant_qualities("inverse-area", poses[:, 0], targets),
                                trajectory_qualities("inverse-area", poses, targets))
-    with pytest.raises(InvalidInstanceError):
+    with pytest.raises(InvalidArgumentError):
         instant_qualities("inverse-area", poses, targets)

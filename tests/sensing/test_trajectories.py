@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing import Pose, candidate_labels, candidate_trajectories, trajectory_qualities
 
 
@@ -49,12 +49,12 @@ def test_climbing_candidates_trade_coverage_for_quality():
     ({"climb_rates": (np.nan,)}, "climb_rates"), ({"z_limits": (5, 1)}, "z_limits"),
 ])
 def test_bad_arguments(kwargs, field):
-    with pytest.raises(InvalidInstanceError, match=field):
+    with pytest.raises(InvalidArgumentError, match=field):
         candidate_trajectories(Pose(0, 0, 3), **kwargs)
 
 
 def test_start_is_validated():
-    with pytest.raises(InvalidInstanceError, match="start"):
+    with pytest.raises(InvalidArgumentError, match="start"):
         candidate_trajectories([0, 0, -1, 0, 0, 0])
-    with pytest.raises(InvalidInstanceError, match="start"):
+    with pytest.raises(InvalidArgumentError, match="start"):
         candidate_trajectories(np.zeros((2, 6)) + [0, 0, 1, 0, 0, 0])

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.theory import geometry as G
 
 PHI = math.pi / 4
@@ -30,19 +30,19 @@ def test_quality_is_inverse_3d_distance_in_view_and_zero_outside():
 
 
 def test_altitude_below_z_min_rejected():
-    with pytest.raises(InvalidInstanceError, match="z"):
+    with pytest.raises(InvalidArgumentError, match="z"):
         G.camera_quality(0.0, 0.0, 0.5, z_min=1.0)
 
 
 @pytest.mark.parametrize("bad", [0.0, math.pi / 2, -0.1, 2.0, float("nan")])
 def test_phi_outside_open_interval_rejected(bad):
-    with pytest.raises(InvalidInstanceError, match="phi"):
+    with pytest.raises(InvalidArgumentError, match="phi"):
         G.q_star([0.0, 1.0], 1, phi=bad)
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, float("inf")])
 def test_z_min_must_be_positive(bad):
-    with pytest.raises(InvalidInstanceError, match="z_min"):
+    with pytest.raises(InvalidArgumentError, match="z_min"):
         G.q_star([0.0, 1.0], 1, z_min=bad)
 
 
@@ -195,5 +195,5 @@ def test_tracking_quality_broadcasts():
 
 
 def test_k_must_be_positive_integer():
-    with pytest.raises(InvalidInstanceError, match="k"):
+    with pytest.raises(InvalidArgumentError, match="k"):
         G.q_star([0.0], 0)

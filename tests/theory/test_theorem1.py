@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.theory import theorem1 as T1
 from mgc.theory.geometry import group_quality
 
@@ -91,7 +91,7 @@ def test_verifier_catches_too_small_d23():
 
 
 def test_margin_zero_rejected_and_strictness():
-    with pytest.raises(InvalidInstanceError, match="margin"):
+    with pytest.raises(InvalidArgumentError, match="margin"):
         T1.construct(0.5, 1.0, margin=0.0)
     exact = T1.LineInstance(0.5, 1.0, d12=T1.d12_lower_bound(0.5), d23=1000.0)
     assert not T1.verify(exact).check("step1_separate_t1_t2").holds  # equality is not enough
@@ -114,7 +114,7 @@ def test_margin_zero_rejected_and_strictness():
     ],
 )
 def test_bad_parameters_name_the_field(kwargs, field):
-    with pytest.raises(InvalidInstanceError) as info:
+    with pytest.raises(InvalidArgumentError) as info:
         T1.construct(**kwargs)
     assert info.value.field == field
     assert field in str(info.value)

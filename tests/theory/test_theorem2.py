@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.theory import theorem2 as T2
 
 
@@ -63,9 +63,9 @@ def test_code_book_round_trip_and_join():
 
 
 def test_code_book_validates():
-    with pytest.raises(InvalidInstanceError):
+    with pytest.raises(InvalidArgumentError):
         T2.CodeBook(2, (0, 0, 1))
-    with pytest.raises(InvalidInstanceError):
+    with pytest.raises(InvalidArgumentError):
         T2.CodeBook(2, (-1, 1))
 
 
@@ -133,9 +133,9 @@ def test_tight_family_shape_and_values(eps, copies):
 
 
 def test_tight_family_validates():
-    with pytest.raises(InvalidInstanceError, match="eps"):
+    with pytest.raises(InvalidArgumentError, match="eps"):
         T2.tight_qualities(1.0)
-    with pytest.raises(InvalidInstanceError, match="copies"):
+    with pytest.raises(InvalidArgumentError, match="copies"):
         T2.tight_qualities(0.0, 0)
 
 
