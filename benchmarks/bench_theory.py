@@ -1,16 +1,22 @@
-"""Benchmark/study: the heavy runs behind issue 4 that are too slow for the test suite.
+"""Benchmark/study: the heavy runs behind the Theory section that are too slow for the tests.
 
-1. Theorem 1 over a grid of (alpha, beta): the construction (d12, d23, tau), whether the
-   verifier passes, and each tracker's worst Q(t)/Q*(t); the offline DP at several time
-   resolutions (``steps``), to show its worst ratio is not a discretisation artefact.
-   A plot for alpha = 0.5, beta = 1 goes to ``results/theory_theorem1.png``.
-2. Theorem 2 part B in full: every one of the 387,420,489 labelled instances with k = 3,
-   m = 2, n = 3, qualities in {0, 1, 2}, under the lowest-index tie rule
-   (``proofs/theorem2_exhaustive.py --full`` does the same; part A already covers these
-   instances for every tie rule through class representatives, and runs in the tests).
+1. Theorem 1 for every k: :func:`mgc.theory.study.construction_table` for k = 3..8 (and 12)
+   over a grid of (alpha, beta), with the matched and the paper's target speed; and, as an
+   independent check that uses none of the proof, the exact offline optimum on a time grid for
+   k = 4 and 5 (:func:`mgc.theory.line_world.offline_optimum`: if no robot trajectories keep
+   alpha at the grid times, no algorithm keeps it).
+2. The trackers against alpha (:func:`mgc.theory.study.tracker_study`, preset ``FULL``): under
+   the construction and in the control run, with the offline optimum's certified bounds at
+   doubling resolutions, and the paper's instance for beta < 1.
+3. Figures (``results/theory_*.png`` and ``.svg``): Q(t) and Q*(t) for alpha = 0.5, beta = 1
+   with the control; worst Q/Q* against alpha; the offline optimum's convergence; the
+   construction for k = 5.
+4. Theorem 2 part B in full (skip with ``--skip-exhaustive``): every one of the 387,420,489
+   labelled instances with k = 3, m = 2, n = 3, qualities in {0, 1, 2}, under the lowest-index
+   tie rule.
 
-``python benchmarks/bench_theory.py [--skip-exhaustive]`` writes ``benchmarks/results/theory.json``
-and ``theory.md``.
+``python benchmarks/bench_theory.py [--skip-exhaustive] [--quick]`` writes
+``benchmarks/results/theory.json`` and ``theory.md``.
 """
 
 from __future__ import annotations
@@ -24,36 +30,40 @@ from pathlib import Path
 
 import numpy as np
 
-from mgc.theory.line_world import (ChaseTracker, MyopicTracker, OfflineDPTracker, plot_traces,
-                                   simulate)
-from mgc.theory.theorem1 import construct, verify
+from mgc.theory import study as S
+from mgc.theory.line_world import offline_optimum, plot_traces
+from mgc.theory.theorem1 import construct
 from mgc.theory.theorem2 import check_size
 
 RESULTS = Path(__file__).resolve().parent / "results"
-ALPHAS = (0.1, 0.25, 0.5, 0.75, 0.9, 1.0)
-BETAS = (0.1, 0.5, 1.0, 2.0, 5.0)
-DP_STEPS = (20, 35, 50)
 
 
-def theorem1_grid() -> list[dict]:
+def theorem1_any_k(quick: bool) -> dict:
+    ks = (3, 4, 5) if quick else (3, 4, 5, 6, 7, 8, 12)
+    alphas = (0.1, 0.5, 1.0) if quick else (0.05, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0)
+    betas = (0.1, 1.0, 10.0) if quick else (0.01, 0.1, 0.5, 1.0, 2.0, 10.0, 100.0)
+    t = time.perf_counter()
     rows = []
-    for alpha in ALPHAS:
-        for beta in BETAS:
-            inst = construct(alpha, beta)
-            row = {"alpha": alpha, "beta": beta, "d12": inst.d12, "d23": inst.d23,
-                   "tau": inst.tau, "q_star_tau": inst.q_star_tau, "verified": verify(inst).ok}
+    for matched in (True, False):
+        for r in S.construction_table(ks, alphas, betas, samples=60, matched_speed=matched):
+            r["matched_speed"] = matched
+            rows.append(r)
+    out = {"ks": list(ks), "alphas": list(alphas), "betas": list(betas), "rows": rows,
+           "all_verified": all(r["ok"] for r in rows), "seconds": time.perf_counter() - t}
+    # Independent check: the offline optimum certifies the failure for k = 4, 5.
+    checks = []
+    for k in ((4,) if quick else (4, 5)):
+        for a, b in ((0.25, 1.0), (0.5, 2.0), (0.9, 0.5)):
             t = time.perf_counter()
-            for tracker in (ChaseTracker(400), MyopicTracker(400)):
-                tr = simulate(inst, tracker)
-                row[tracker.name] = tr.min_ratio
-            for steps in DP_STEPS:
-                tr = simulate(inst, OfflineDPTracker(steps, max_states=200_000_000))
-                row[f"offline DP steps={steps}"] = tr.min_ratio
-            row["seconds"] = time.perf_counter() - t
-            rows.append(row)
-            print(f"alpha={alpha} beta={beta}: " + ", ".join(
-                f"{k}={v:.4g}" for k, v in row.items() if isinstance(v, float)), flush=True)
-    return rows
+            opt = offline_optimum(construct(a, b, k=k), steps=32 if k == 4 else 16)
+            checks.append({"k": k, "alpha": a, "beta": b, "steps": opt.steps,
+                           "upper": opt.upper, "certified_failure": opt.certified_failure,
+                           "fails_by": opt.fails_by, "seconds": time.perf_counter() - t})
+            print(f"offline optimum k={k} alpha={a} beta={b}: upper {opt.upper:.4f} "
+                  f"({'certified failure' if opt.certified_failure else 'NOT certified'})",
+                  flush=True)
+    out["offline_checks"] = checks
+    return out
 
 
 def theorem2_full() -> dict:
@@ -64,50 +74,105 @@ def theorem2_full() -> dict:
     return out
 
 
+def figures(study: S.TrackerStudy, row: dict) -> list[str]:
+    written = []
+    tr = row["_traces"]
+    inst = construct(row["alpha"], row["beta"])
+    construction = [tr[("construction", "chase")], tr[("construction", "look-ahead")],
+                    tr[("construction", "offline")].final.trace]
+    control = [tr[("control", "chase")], tr[("control", "look-ahead")],
+               tr[("control", "offline")].final.trace]
+    for ext in (".png", ".svg"):
+        for path in (plot_traces(construction, RESULTS / f"theory_theorem1{ext}", inst,
+                                 control=control),
+                     S.plot_tracker_study(study, RESULTS / f"theory_trackers{ext}"),
+                     S.plot_convergence({
+                         rf"$\alpha = {row['alpha']:g}$, construction":
+                             tr[("construction", "offline")],
+                         rf"control, ${row['control_factor']:g}\beta v$":
+                             tr[("control", "offline")]},
+                         RESULTS / f"theory_convergence{ext}"),
+                     S.plot_construction(construct(0.5, 1.0, k=5),
+                                         RESULTS / f"theory_construction_k5{ext}")):
+            written.append(path.name)
+    return written
+
+
+def markdown(result: dict) -> str:
+    t1 = result["theorem1_any_k"]
+    lines = ["# Theory benchmark", "",
+             "Generated by `python benchmarks/bench_theory.py` "
+             f"({result['machine']['platform']}, Python {result['machine']['python']}).", "",
+             "## Theorem 1 for every k >= 3", "",
+             f"`construction_table`: k in {t1['ks']}, alpha in {t1['alphas']}, beta in "
+             f"{t1['betas']}, the moving target at min(1, beta) v (matched) and at v (the "
+             f"paper's): {len(t1['rows'])} instances, every proof step verified on "
+             f"{sum(r['ok'] for r in t1['rows'])} of them ({t1['seconds']:.1f} s). "
+             "travel margin = required travel / possible travel (> 1 is the contradiction).",
+             "", "| k | n | instances | all verified | min travel margin | max d23 | "
+             "max spacing |", "|---|---|---|---|---|---|---|"]
+    for k in t1["ks"]:
+        rs = [r for r in t1["rows"] if r["k"] == k]
+        sp = [r["spacing"] for r in rs if r["spacing"] is not None]
+        lines.append(f"| {k} | {k + 1} | {len(rs)} | {all(r['ok'] for r in rs)} | "
+                     f"{min(r['travel_margin'] for r in rs):.4f} | "
+                     f"{max(r['d23'] for r in rs):.4g} | {f'{max(sp):.4g}' if sp else '-'} |")
+    lines += ["", "Independent check (no use of the proof): the exact offline optimum over all "
+              "robot trajectories at the grid times, upper bound at alpha:", "",
+              "| k | alpha | beta | grid steps | upper bound | certified failure | fails by "
+              "(s) | seconds |", "|---|---|---|---|---|---|---|---|"]
+    for c in t1["offline_checks"]:
+        lines.append(f"| {c['k']} | {c['alpha']} | {c['beta']} | {c['steps']} | "
+                     f"{c['upper']:.4f} | {c['certified_failure']} | {c['fails_by']:.4g} | "
+                     f"{c['seconds']:.1f} |")
+    st = result["trackers"]
+    lines += ["", "## Trackers against alpha, and the control run", "",
+              f"k = 3; claims held on every row: {st['claims_hold']}. Whole study "
+              f"{st['seconds']:.0f} s.", "", st["markdown"]]
+    if "theorem2_full_lowest_index" in result:
+        t2 = result["theorem2_full_lowest_index"]
+        lines += ["## Theorem 2", "",
+                  f"Every labelled instance with k=3, m=2, n=3, q in {{0,1,2}}, lowest-index "
+                  f"ties: {t2['labeled']:,d} instances, {t2['violations']} violations, worst "
+                  f"ratio {t2['worst_fixed_tie']}, {t2['half_fixed_tie']:,d} at exactly 1/2 "
+                  f"({t2['seconds']:.0f} s).", ""]
+    lines += ["Figures: " + ", ".join(f"`{f}`" for f in result["figures"]), ""]
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-exhaustive", action="store_true")
+    parser.add_argument("--quick", action="store_true", help="the QUICK preset (minutes)")
     args = parser.parse_args(argv)
     RESULTS.mkdir(exist_ok=True)
-    result = {"machine": {"python": sys.version.split()[0], "platform": platform.platform(),
-                          "numpy": np.__version__}}
-    inst = construct(0.5, 1.0)
-    traces = [simulate(inst, t) for t in (ChaseTracker(400), MyopicTracker(400),
-                                          OfflineDPTracker(50, max_states=200_000_000))]
-    plot_traces(traces, str(RESULTS / "theory_theorem1.png"), inst)
-    result["theorem1"] = theorem1_grid()
-    ok = all(r["verified"] for r in result["theorem1"])
-    fails = all(v < r["alpha"] for r in result["theorem1"] for k, v in r.items()
-                if k not in ("alpha", "beta", "d12", "d23", "tau", "q_star_tau", "verified",
-                             "seconds"))
-    result["theorem1_all_verified"] = ok
-    result["theorem1_all_trackers_below_alpha"] = fails
+    result: dict = {"machine": {"python": sys.version.split()[0],
+                                "platform": platform.platform(), "numpy": np.__version__}}
+    result["theorem1_any_k"] = theorem1_any_k(args.quick)
+    preset = dict(S.QUICK if args.quick else S.FULL)
+    t = time.perf_counter()
+    study = S.tracker_study(keep_traces=True, progress=True, **preset)
+    seconds = time.perf_counter() - t
+    result["trackers"] = {**study.to_dict(), "seconds": seconds, "markdown": study.markdown()}
+    row = next(r for r in study.rows if r["alpha"] == 0.5 and r["beta"] == 1.0)
+    result["figures"] = figures(study, row)
     if not args.skip_exhaustive:
         result["theorem2_full_lowest_index"] = t2 = theorem2_full()
         print(f"theorem 2, (3, 2, 3) labelled: {t2['labeled']:,d} instances, violations "
-              f"{t2['violations']}, worst {t2['worst_fixed_tie']}, exactly 1/2: "
-              f"{t2['half_fixed_tie']:,d}, {t2['seconds']:.0f} s", flush=True)
-    (RESULTS / "theory.json").write_text(json.dumps(result, indent=2, default=str))
-    lines = ["# Theory benchmark (issue 4)", "",
-             "Theorem 1: worst Q(t)/Q*(t) over [0, 1.25 tau] per tracker "
-             "(all must be < alpha).", "",
-             "| alpha | beta | d12 | d23 | tau | verified | chase | look-ahead | "
-             + " | ".join(f"DP {s}" for s in DP_STEPS) + " |",
-             "|---|---|---|---|---|---|---|---|" + "---|" * len(DP_STEPS)]
-    for r in result["theorem1"]:
-        lines.append(f"| {r['alpha']} | {r['beta']} | {r['d12']:.4g} | {r['d23']:.4g} | "
-                     f"{r['tau']:.4g} | {r['verified']} | "
-                     f"{r['greedy re-planner (chase Q*)']:.3f} | "
-                     f"{r['greedy one-step look-ahead']:.3f} | "
-                     + " | ".join(f"{r[f'offline DP steps={s}']:.3f}" for s in DP_STEPS) + " |")
-    if "theorem2_full_lowest_index" in result:
-        t2 = result["theorem2_full_lowest_index"]
-        lines += ["", f"Theorem 2, every labelled instance with k=3, m=2, n=3, q in {{0,1,2}}, "
-                  f"lowest-index ties: {t2['labeled']:,d} instances, {t2['violations']} "
-                  f"violations, worst ratio {t2['worst_fixed_tie']}, {t2['half_fixed_tie']:,d} "
-                  f"at exactly 1/2 ({t2['seconds']:.0f} s)."]
-    (RESULTS / "theory.md").write_text("\n".join(lines) + "\n")
-    return 0 if ok and fails else 1
+              f"{t2['violations']}, {t2['seconds']:.0f} s", flush=True)
+    else:  # keep the committed full run's numbers rather than dropping them
+        old = RESULTS / "theory.json"
+        if old.exists():
+            prev = json.loads(old.read_text()).get("theorem2_full_lowest_index")
+            if prev:
+                result["theorem2_full_lowest_index"] = prev
+    from mgc.files import write_text_atomic
+
+    write_text_atomic(RESULTS / "theory.json", json.dumps(result, indent=1, default=str) + "\n")
+    write_text_atomic(RESULTS / "theory.md", markdown(result))
+    ok = result["theorem1_any_k"]["all_verified"] and study.claims_hold["construction"]
+    print(f"wrote {RESULTS / 'theory.md'}; claims {study.claims_hold}")
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

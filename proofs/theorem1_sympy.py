@@ -1,18 +1,24 @@
-"""Theorem 1, every inequality of the proof, proved symbolically with sympy.
+"""Theorem 1 for every k >= 3, every inequality of the proof, proved symbolically with sympy.
 
 Run alone: ``python proofs/theorem1_sympy.py`` (exit status 0 only when every claim is proved).
 
-What is proved. With ``d12`` and ``d23`` the functions of the parameters chosen by
-:func:`mgc.theory.theorem1.construct`,
+What is proved. With ``d12``, ``d23`` and the far targets' spacing ``D`` the functions of the
+parameters chosen by :func:`mgc.theory.theorem1.construct`,
 
     d12 = (1 + m) max(2 z sin(phi) / alpha, 2 z tan(phi)),
     tau = 2 d12 / (alpha v),
-    B   = beta v tau + z / alpha + d12 / (2 sin(phi) alpha),
+    B   = rho tau + z / alpha + d12 / (2 sin(phi) alpha),
     d23 = (1 + m) max(B, d12),
+    D   = (1 + m) max(2 z / alpha, d12)            (k > 3 only),
 
-every inequality the proof uses holds for **all** ``0 < alpha <= 1``, ``beta > 0``, margins
-``m > 0``, speeds ``v > 0``, minimum altitudes ``z > 0`` and half-angles ``0 < phi < pi/2`` —
-and, separately, in the paper's case ``z = 1``, ``phi = pi/4`` with exact ``sqrt(2)``.
+every inequality the proof uses (``proofs/theorem1.md``) holds for **all** ``0 < alpha <= 1``,
+margins ``m > 0``, moving-target speeds ``v > 0``, robot speeds ``rho > 0`` (the robots' ``beta``
+times the targets' maximum speed; independent of ``v``, so both the paper's instance, where
+``t4`` moves at the maximum speed, and the matched one, where it moves at ``min(1, beta)`` times
+it, are covered), minimum altitudes ``z > 0`` and half-angles ``0 < phi < pi/2`` -- and,
+separately, in the paper's case ``z = 1``, ``phi = pi/4`` with exact ``sqrt(2)``. The number of
+robots ``k`` enters only through the pigeonhole step (``k - 3`` pinned robots leave 3), which
+is not an inequality; the inequalities for the far targets do not depend on ``k``.
 
 How. Each region is parametrised by free positive / non-negative variables:
 
@@ -23,14 +29,17 @@ How. Each region is parametrised by free positive / non-negative variables:
   ``alpha = (1 + cos(phi) w) / (1 + w)`` with ``w >= 0`` covers ``(cos(phi), 1]`` (``w = 0`` is
   ``alpha = 1``);
 * times after ``t_sep`` are ``t_sep (1 + e)`` with ``e > 0``; ``d23 = (1 + m)(B + f)`` with
-  ``f >= 0`` covers both branches of its ``max``;
+  ``f >= 0`` covers both branches of its ``max``; ``D = (1 + m)(2 z / alpha + g_1)`` and
+  ``D = (1 + m)(d12 + g_2)`` with ``g_1, g_2 >= 0`` are both true of the construction's ``D``
+  (a maximum is at least each of its terms);
 
 and each claim ``E > 0`` becomes a rational function whose numerator and denominator have only
-non-negative coefficients (:mod:`mgc.theory.certificates`) — a proof for the whole region.
+non-negative coefficients (:mod:`mgc.theory.certificates`) -- a proof for the whole region.
 
-The logical steps that are not inequalities (4 targets on 3 robots means a robot watches two;
-two 2-subsets of 3 robots intersect; optimal groups on a line are contiguous) are argued in
-:mod:`mgc.theory.theorem1` and checked numerically by :func:`mgc.theory.theorem1.verify`.
+The logical steps that are not inequalities (``k + 1`` targets on ``k`` robots means a robot
+watches two; two 2-subsets of 3 robots intersect; optimal groups on a line are contiguous) are
+argued in :mod:`mgc.theory.theorem1` and ``proofs/theorem1.md`` and checked numerically by
+:func:`mgc.theory.theorem1.verify_theorem1`.
 
 Remarks proved here as well: the paper's ``Q*(tau) = sqrt(2) / d12`` needs ``d12 >= 2`` (with
 ``alpha = 1`` its bound ``d12 > sqrt(2)`` admits ``d12 = 3/2``, where ``Q* = 4/5``, not
@@ -46,7 +55,8 @@ import sympy as sp
 
 from mgc.theory.certificates import Certificate, identity, positivity
 
-u, z, beta, v, m, e, a, w, f, d, ez = sp.symbols("u z beta v m e a w f d e_z", positive=True)
+u, z, beta, v, m, e, a, w, f, d, ez, rho, g1, g2 = sp.symbols(
+    "u z beta v m e a w f d e_z rho g_1 g_2", positive=True)
 
 
 def _trig_of_u(u_: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
@@ -80,7 +90,8 @@ def _claims(
     t_switch = d12 / v
     t_sep = 2 * s / (alpha * v * q_late)
     tau = 2 * t_sep
-    B = beta * v * tau + zz / alpha + 1 / (alpha * q_late)
+    B = rho * tau + zz / alpha + 1 / (alpha * q_late)
+    reach_0, reach_tau = zz / alpha, 1 / (alpha * q_late)
     d23 = (1 + m) * (B + f)
     t = t_sep * (1 + e)
     out = [
@@ -106,11 +117,23 @@ def _claims(
         identity(f"{tag}: tau = 2 d12/(alpha v)", "tau = 2 t_sep = 2 d12/(alpha v)", tau,
                  2 * d12 / (alpha * v)),
         P("tau > t_sep", "tau - t_sep > 0", tau - t_sep),
-        P("step 3, travel", "d23 - z/alpha - 1/(alpha g(d12)) - beta v tau > 0 for "
-          "d23 = (1 + m)(B + f), f >= 0", d23 - zz / alpha - 1 / (alpha * q_late) - beta * v * tau,
+        P("step 3, travel", "d23 - z/alpha - 1/(alpha g(d12)) - rho tau > 0 for "
+          "d23 = (1 + m)(B + f), f >= 0", d23 - reach_0 - reach_tau - rho * tau,
           extra_nonneg=[f]),
         P("d23 > d12", "(1 + m) d12 - d12 > 0, and d23 = (1 + m) max(B, d12) >= (1 + m) d12",
           (1 + m) * d12 - d12),
+        # k > 3: the far targets (spacing D = (1 + m) max(2 z/alpha, d12)).
+        P("far targets alone", "D - d12 > 0 for D = (1 + m)(d12 + g_2), g_2 >= 0: a group "
+          "holding a far target is wider than the optimum's d12", (1 + m) * (d12 + g2) - d12,
+          extra_nonneg=[g2]),
+        P("far robots distinct", "D - 2 z/alpha > 0 for D = (1 + m)(2 z/alpha + g_1), "
+          "g_1 >= 0: the far targets and t1, t2 are watched by distinct robots at 0",
+          (1 + m) * (2 * zz / alpha + g1) - 2 * reach_0, extra_nonneg=[g1]),
+        P("far robots cannot reach t3, t4", "D + d12 + d23 - z/alpha - rho tau - "
+          "1/(alpha g(d12)) > 0 for D = (1 + m)(2 z/alpha + g_1), d23 = (1 + m)(B + f): no "
+          "pinned robot watches t3 or t4 at tau",
+          (1 + m) * (2 * zz / alpha + g1) + d12 + d23 - reach_0 - rho * tau - reach_tau,
+          extra_nonneg=[f, g1]),
     ]
     return out
 
@@ -173,10 +196,11 @@ def certificates() -> list[Certificate]:
     out = _general_lemmas()
     s, c = _trig_of_u(u)
     for case in ("A", "B"):
-        out += _claims("general z_min, phi", s, c, z, [u, z, beta, v, m], case)
+        out += _claims("general z_min, phi", s, c, z, [u, z, rho, v, m], case)
     r2 = sp.sqrt(2)
     for case in ("A", "B"):
-        out += _claims("paper z_min=1, phi=pi/4", r2 / 2, r2 / 2, sp.Integer(1), [beta, v, m], case)
+        out += _claims("paper z_min=1, phi=pi/4", r2 / 2, r2 / 2, sp.Integer(1), [rho, v, m],
+                       case)
     out += _paper_identities()
     return out
 

@@ -2,10 +2,14 @@
 
 * :mod:`mgc.theory.geometry` — line-world camera conventions and the exact instantaneous optimum
   :func:`q_star` for points on a line;
-* :mod:`mgc.theory.theorem1` — the Theorem 1 construction (:func:`construct`) and a verifier of
-  every step of its proof (:func:`verify`);
+* :mod:`mgc.theory.theorem1` — the Theorem 1 construction for every ``k >= 3``
+  (:func:`construct`) and a verifier of every step of its proof (:func:`verify_theorem1`, one
+  :class:`ProofStep` per step);
 * :mod:`mgc.theory.line_world` — a simulation in which bounded-speed trackers follow the targets
-  of the construction, and a plot of ``Q(t)`` against ``Q*(t)``;
+  of the construction, the exact offline optimum over all robot trajectories (certified upper
+  and lower bounds), and a plot of ``Q(t)`` against ``Q*(t)``;
+* :mod:`mgc.theory.study` — the studies behind the report: the construction for many ``k``,
+  the trackers under the construction and in a control run, and their figures;
 * :mod:`mgc.theory.theorem2` — vectorised greedy and optimum for small weighted-MGC instances,
   every-tie-break greedy, exhaustive enumeration and the tight family of the 1/2 bound.
 
@@ -17,7 +21,8 @@ from __future__ import annotations
 
 from mgc.theory.geometry import (Placement, brute_force_q_star, group_quality, optimal_placement,
                                  placement_quality, q_star, radius_quality, tracking_quality)
-from mgc.theory.theorem1 import Check, LineInstance, Verification, construct, verify
+from mgc.theory.theorem1 import (LineInstance, ProofStep, Theorem1Verification, construct,
+                                 verify_theorem1)
 
 __all__ = [
     "Placement",
@@ -28,9 +33,9 @@ __all__ = [
     "q_star",
     "radius_quality",
     "tracking_quality",
-    "Check",
     "LineInstance",
-    "Verification",
+    "ProofStep",
+    "Theorem1Verification",
     "construct",
-    "verify",
+    "verify_theorem1",
 ]

@@ -58,10 +58,12 @@ __all__ = [
     "camera_quality",
     "placement_quality",
     "radius_quality",
+    "radius_for_quality",
     "group_quality",
     "pair_quality_bound",
     "best_pose",
     "optimal_width",
+    "optimal_widths",
     "q_star",
     "optimal_placement",
     "tracking_quality",
@@ -168,6 +170,28 @@ def radius_quality(
     return float(out) if out.ndim == 0 else out
 
 
+def radius_for_quality(
+    q: ArrayLike, *, z_min: float = 1.0, phi: float = math.pi / 4
+) -> NDArray[np.float64] | float:
+    """The inverse of :func:`radius_quality`: the largest ``D`` with ``f(D) >= q``.
+
+    ``D = sqrt(1 / q**2 - z_min**2)`` while the camera sits at ``z_min`` (``q >= cos(phi) / z_min``)
+    and ``D = sin(phi) / q`` above; ``inf`` for ``q <= 0``. A quality above ``1 / z_min`` is out of
+    reach (``nan``).
+
+    >>> round(radius_for_quality(radius_quality(3.0)), 12), radius_for_quality(1.0)
+    (3.0, 0.0)
+    """
+    z_min, phi = check_geometry(z_min, phi)
+    q = np.asarray(q, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        low = np.sqrt(np.maximum(1.0 / (q * q) - z_min * z_min, 0.0))
+        high = math.sin(phi) / q
+        out = np.where(q >= math.cos(phi) / z_min, low, high)
+    out = np.where(q <= 0, np.inf, np.where(q > 1.0 / z_min * (1 + 1e-15), np.nan, out))
+    return float(out) if out.ndim == 0 else out
+
+
 def group_quality(
     width: ArrayLike, *, z_min: float = 1.0, phi: float = math.pi / 4
 ) -> NDArray[np.float64] | float:
@@ -246,6 +270,38 @@ def optimal_width(positions: ArrayLike, k: int) -> float:
         else:
             lo = mid + 1
     return float(diffs[lo])
+
+
+def optimal_widths(positions: ArrayLike, k: int) -> NDArray[np.float64]:
+    """:func:`optimal_width` for many configurations at once: ``positions`` has shape
+    ``(T, n)``, the result shape ``(T,)``.
+
+    The same exact rule, vectorised: for every candidate width (the pairwise differences of one
+    row) count the groups of the greedy left-to-right cover; ``W*`` is the smallest candidate
+    needing at most ``k`` groups. ``O(T n**3)`` work, meant for small ``n``.
+
+    >>> optimal_widths([[0.0, 1.0, 5.0, 6.0], [0.0, 2.0, 2.0, 9.0]], 2).tolist()
+    [1.0, 2.0]
+    """
+    k = _check_k(k)
+    p = np.sort(np.asarray(positions, dtype=float), axis=-1)
+    if p.ndim != 2:
+        raise InvalidArgumentError("positions", p.shape, "must have shape (T, n)")
+    if not np.all(np.isfinite(p)):
+        raise InvalidArgumentError("positions", "non-finite entry", "must be finite numbers")
+    T, n = p.shape
+    if n <= k:
+        return np.zeros(T)
+    iu, ju = np.triu_indices(n, 1)
+    cand = p[:, ju] - p[:, iu]  # (T, C), as optimal_width computes them
+    start = np.repeat(p[:, :1], cand.shape[1], axis=1)
+    groups = np.ones_like(cand, dtype=np.int64)
+    for i in range(1, n):
+        new = (p[:, i, None] - start) > cand
+        groups += new
+        start = np.where(new, p[:, i, None], start)
+    cand = np.where(groups <= k, cand, np.inf)
+    return cand.min(axis=1)
 
 
 @dataclass(frozen=True)

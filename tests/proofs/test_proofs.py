@@ -24,7 +24,7 @@ def test_theorem1_sympy_runs_standalone():
                          capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
     assert "NOT PROVED" not in out.stdout
-    assert "72 of 72 claims proved symbolically" in out.stdout
+    assert "84 of 84 claims proved symbolically" in out.stdout
 
 
 def test_theorem1_sympy_covers_every_step_in_both_cases():
@@ -35,8 +35,19 @@ def test_theorem1_sympy_covers_every_step_in_both_cases():
     for region in ("general z_min, phi", "paper z_min=1, phi=pi/4"):
         for case in ("A", "B"):
             for step in ("step 1", "step 2", "step 3, travel", "tau > t_sep", "d23 > d12",
-                         "regime d12 >= 2 z tan(phi)"):
+                         "regime d12 >= 2 z tan(phi)", "far targets alone",
+                         "far robots distinct", "far robots cannot reach t3, t4"):
                 assert f"{region}/{case}: {step}" in names
+
+
+def test_theorem1_written_proof_covers_every_k_and_names_its_checks():
+    text = (PROOFS / "theorem1.md").read_text()
+    for needle in ("every k ≥ 3", "n = k + 1", "pigeonhole", "k − 3", "verify_theorem1",
+                   "theorem1_sympy.py", "offline_optimum", "10.1109/IROS.2014.6942986"):
+        assert needle in text
+    from mgc.theory import line_world, theorem1
+
+    assert hasattr(line_world, "offline_optimum") and hasattr(theorem1, "verify_theorem1")
 
 
 def test_theorem2_tight():

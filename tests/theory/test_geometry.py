@@ -197,3 +197,32 @@ def test_tracking_quality_broadcasts():
 def test_k_must_be_positive_integer():
     with pytest.raises(InvalidArgumentError, match="k"):
         G.q_star([0.0], 0)
+
+
+@given(st.lists(st.floats(-20, 20), min_size=1, max_size=7), st.integers(1, 5))
+def test_optimal_widths_vectorised_matches_optimal_width(points, k):
+    rows = np.array([points, [p * 0.5 + 1 for p in points], points[::-1]])
+    got = G.optimal_widths(rows, k)
+    assert got.tolist() == [G.optimal_width(r, k) for r in rows]
+
+
+def test_optimal_widths_rejects_bad_shapes():
+    with pytest.raises(InvalidArgumentError, match="positions"):
+        G.optimal_widths([0.0, 1.0], 1)
+    with pytest.raises(InvalidArgumentError, match="positions"):
+        G.optimal_widths([[0.0, float("nan")]], 1)
+
+
+@given(st.floats(0.0, 100.0), st.floats(0.05, 1.5), st.floats(0.1, 5.0))
+def test_radius_for_quality_inverts_radius_quality(D, phi, z_min):
+    q = G.radius_quality(D, z_min=z_min, phi=phi)
+    back = G.radius_for_quality(q, z_min=z_min, phi=phi)
+    assert back == pytest.approx(D, rel=1e-9, abs=1e-9)
+    # the largest radius: a little more and the quality drops below q
+    assert G.radius_quality(back * (1 + 1e-6) + 1e-6, z_min=z_min, phi=phi) < q
+
+
+def test_radius_for_quality_edges():
+    assert G.radius_for_quality(0.0) == math.inf
+    assert math.isnan(G.radius_for_quality(1.5))  # above 1/z_min: no camera gives it
+    assert G.radius_for_quality(1.0) == 0.0
