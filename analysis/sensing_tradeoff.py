@@ -9,7 +9,7 @@ candidate trajectories that change altitude (:func:`mgc.sensing.candidate_trajec
 vertical rates), which is what lets a planner make the trade.
 
 ``python analysis/sensing_tradeoff.py`` writes ``benchmarks/results/sensing_tradeoff.png``,
-``.md`` and ``.json``; the tests call both functions on a reduced size.
+``.svg``, ``.md`` and ``.json``; the tests call both functions on a reduced size.
 """
 
 from __future__ import annotations
@@ -76,36 +76,42 @@ def climb_candidates(start_altitude: float = 3.0, *, climb_rates=(-1.0, 0.0, 1.0
             "end_altitude_m": poses[:, -1, 2].tolist(), **score}
 
 
-def plot(result: dict, path: Path) -> Path:
-    import matplotlib
+def plot(result: dict, path: str | Path, *, dpi: float | None = None) -> Path:
+    """The trade-off figure through :mod:`mgc.plotting` (format from the extension): targets
+    covered and mean quality of the covered ones against altitude (left), one robot's MGC
+    weight for each quality, relative to its maximum (right)."""
+    from mgc import plotting
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plotting.check_path(path, dpi=dpi)
     alts = np.array(result["altitudes_m"])
-    fig, (a1, a3) = plt.subplots(1, 2, figsize=(10.5, 4.2), dpi=110)
-    try:
-        a1.plot(alts, result["covered"], "o-", color="tab:blue")
-        a1.set_xlabel("altitude (m)")
-        a1.set_ylabel(f"targets covered (of {result['n_targets']})", color="tab:blue")
-        a2 = a1.twinx()
-        a2.semilogy(alts, result["inverse-area"]["mean_over_covered"], "s-", color="tab:red")
-        a2.set_ylabel("mean 1/area of covered targets (1/m$^2$)", color="tab:red")
-        a1.set_title("fly higher: more targets, each seen worse")
-        for kind, style in (("inverse-area", "s-"), ("inverse-distance", "^-")):
-            tot = np.array(result[kind]["total"])
-            a3.plot(alts, tot / tot.max(), style, label=f"{kind} (max {tot.max():.3g})")
-        a3.plot(alts, np.array(result["covered"]) / max(result["covered"]), "o-",
+    with plotting.figure(path, width="page", ncols=2, aspect=0.72, dpi=dpi,
+                         title="Fly higher: more targets, each seen worse",
+                         caption=f"One robot hovering level over {result['n_targets']} targets "
+                         f"uniform on a {result['side_m']:g} m square; camera "
+                         f"{result['camera'].split(', fx')[0]}, HFOV 60°; Section VII-A "
+                         "uncertainty.") as (fig, (a1, a3)):
+        a1.plot(alts, result["covered"], marker=plotting.marker(0), color=plotting.color(0),
                 label="targets covered")
-        a3.set_xlabel("altitude (m)")
-        a3.set_ylabel("total (relative to its maximum)")
-        a3.set_title("one robot's MGC weight vs altitude")
-        a3.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(path)
-    finally:
-        plt.close(fig)
-    return path
+        plotting.axis_labels(a1, "altitude (m)", f"targets covered (of {result['n_targets']})")
+        a2 = a1.twinx()
+        a2.grid(False)
+        a2.semilogy(alts, result["inverse-area"]["mean_over_covered"], marker=plotting.marker(1),
+                    color=plotting.color(1), label="mean 1/area of the covered")
+        a2.set_ylabel("mean 1/area of covered targets (1/m$^2$)")
+        a2.spines["right"].set_visible(True)
+        handles = [*a1.get_legend_handles_labels()[0], *a2.get_legend_handles_labels()[0]]
+        labels = [*a1.get_legend_handles_labels()[1], *a2.get_legend_handles_labels()[1]]
+        a1.legend(handles, labels, loc="center right")
+        for i, kind in enumerate(("inverse-area", "inverse-distance")):
+            tot = np.array(result[kind]["total"])
+            a3.plot(alts, tot / tot.max(), marker=plotting.marker(i + 1),
+                    color=plotting.color(i + 1), label=f"{kind} (max {tot.max():.3g})")
+        a3.plot(alts, np.array(result["covered"]) / max(result["covered"]),
+                marker=plotting.marker(0), color=plotting.color(0), label="targets covered")
+        a3.set_title("one robot's MGC weight against altitude")
+        plotting.axis_labels(a3, "altitude (m)", "total (relative to its maximum)")
+        plotting.legend(a3)
+    return Path(path)
 
 
 def _markdown(result: dict, climb: dict, seconds: float) -> str:
@@ -141,7 +147,8 @@ def main(argv: list[str] | None = None) -> int:
     climb = climb_candidates(n_targets=4000)
     seconds = time.perf_counter() - t0
     RESULTS.mkdir(parents=True, exist_ok=True)
-    plot(result, RESULTS / "sensing_tradeoff.png")
+    for ext in (".png", ".svg"):
+        plot(result, RESULTS / f"sensing_tradeoff{ext}")
     (RESULTS / "sensing_tradeoff.json").write_text(
         json.dumps({"altitude": result, "climb": climb, "seconds": seconds}, indent=1) + "\n")
     (RESULTS / "sensing_tradeoff.md").write_text(_markdown(result, climb, seconds))

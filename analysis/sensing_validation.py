@@ -1,114 +1,44 @@
-"""Validate the sensing model against Section VII-A of the paper.
+"""Validate the sensing model against Section VII-A of the paper, stated honestly.
 
-The paper flew a robot at 1 m and 1.5 m over coloured balls with motion-capture ground truth
-and computed the uncertainty region ("area of backprojection") with ±5 px pixel noise, ±5 cm
-position error, ±pi/18 yaw and ±pi/48 roll and pitch: over 50 images the mean area was
-0.46 m^2, and the centroid of the region was 0.28 m (std 0.3 m) from the true ball. The camera
-is not stated. Here, for a 640x480 camera at several fields of view:
+The library does the work (:mod:`mgc.sensing.validation`, whose docstring gives the model and
+what each number means); this script runs it at full size and writes the committed table
+``benchmarks/results/sensing_validation.md`` and ``.json`` and the figure
+``sensing_validation.png`` / ``.svg``:
 
-* the true pose is level at ``[0, 0, h]`` (the paper smoothed the flight so roll and pitch stay
-  near 0), the *estimate* is the true pose plus a uniform error inside the bounds;
-* the target is uniform over the image of the true pose (``u`` uniform in ``[0, W) x [0, H)``)
-  and the measurement is ``floor(u + n)`` with ``n`` uniform in ``±5`` px (measurements that
-  leave the image are dropped);
-* the region is :func:`mgc.sensing.uncertainty_regions` of the measurement around the estimate.
+1. the model at the camera of the paper's footprint (sqrt(2) m at 2.5 m: half-angle 29.5 deg),
+   nothing fitted;
+2. the field of view fitted to the paper's 0.46 m^2 (bisection): a fitted number, not a match;
+3. the centroid-error gap (the model's error against the paper's 0.28 m), by error source;
+4. the sensitivity table over fields of view and image axes (:func:`validate`).
 
-We report the mean region area, the mean distance from the region's centroid to the true
-target, the largest single-pose backprojection of the pixel square (the "one pose" reading of
-"area of backprojection") and, for a subsample, Fig. 1(c)'s statistic (the maximum area over
-all possible measurements). Common random numbers make the statistics smooth in the field of
-view, so :func:`fov_matching` can bisect for the field of view that reproduces 0.46 m^2.
-
-``python analysis/sensing_validation.py`` writes ``benchmarks/results/sensing_validation.md``
-and ``.json``; the tests call :func:`validate` on a reduced size.
+``python analysis/sensing_validation.py [--samples N]``; the tests call :func:`validate`,
+:func:`run` and :func:`markdown` on reduced sizes.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
-import numpy as np
-
-from mgc.sensing import (Camera, Uncertainty, backproject_pixel, backproject_point,
-                         max_region_areas, uncertainty_regions)
-
-PAPER = {"mean_area_m2": 0.46, "mean_centroid_error_m": 0.28, "std_centroid_error_m": 0.3,
-         "heights_m": [1.0, 1.5], "images": 50}
+from mgc.files import write_text_atomic
+from mgc.sensing import Camera, Uncertainty
+from mgc.sensing.validation import (PAPER, evaluate_case, make_draws, plot_section_vii_a,
+                                    pooled, section_vii_a)
 
 RESULTS = Path(__file__).resolve().parent.parent / "benchmarks" / "results"
 
 
-def _draws(samples: int, rng: int | np.random.Generator) -> dict:
-    g = np.random.default_rng(rng)
-    return {"frac": g.uniform(0.0, 1.0, (samples, 2)), "pose": g.uniform(-1.0, 1.0, (samples, 6)),
-            "noise": g.uniform(-1.0, 1.0, (samples, 2))}
-
-
-def _shoelace(q: np.ndarray) -> np.ndarray:
-    x, y = q[..., 0], q[..., 1]
-    return 0.5 * np.abs((x * np.roll(y, -1, -1) - np.roll(x, -1, -1) * y).sum(-1))
-
-
-def evaluate_case(camera: Camera, height: float, uncertainty: Uncertainty, draws: dict, *,
-                  max_samples: int = 0, yaw_samples: int = 5) -> dict:
-    """Statistics for one camera and height over the given random draws."""
-    N = draws["frac"].shape[0]
-    true = np.zeros((N, 6))
-    true[:, 2] = height
-    est = true + draws["pose"] * uncertainty.pose_bounds()
-    uv = draws["frac"] * np.array([camera.width_px, camera.height_px], float)
-    target = backproject_point(camera, true, uv)
-    m = np.floor(uv + draws["noise"] * uncertainty.pixels)
-    ok = ((m[:, 0] >= 0) & (m[:, 0] < camera.width_px) & (m[:, 1] >= 0)
-          & (m[:, 1] < camera.height_px))
-    regions = uncertainty_regions(camera, est[ok], m[ok], uncertainty, yaw_samples=yaw_samples)
-    err = np.linalg.norm(regions.centroids - target[ok], axis=1)
-    outside = regions.distance_outside(target[ok])
-    single = _shoelace(backproject_pixel(camera, est[ok], m[ok], uncertainty.pixels))
-    row = {
-        "height_m": height,
-        "samples": int(ok.sum()),
-        "dropped_outside_image": int((~ok).sum()),
-        "mean_area_m2": float(regions.areas.mean()),
-        "std_area_m2": float(regions.areas.std()),
-        "mean_centroid_error_m": float(err.mean()),
-        "std_centroid_error_m": float(err.std()),
-        "mean_single_pose_area_m2": float(single.mean()),
-        "max_single_pose_area_m2": float(single.max()),
-        "union_over_single_pose": float(regions.areas.mean() / single.mean()),
-        "contained_fraction": float((outside == 0).mean()),
-        "max_distance_outside_m": float(outside.max()),
-    }
-    if max_samples:
-        # Fig. 1(c)'s statistic for the first targets, with the level pose as the estimate.
-        k = min(max_samples, N)
-        areas, _ = max_region_areas(camera, true[:k], target[:k], uncertainty,
-                                    yaw_samples=yaw_samples)
-        row["mean_fig1c_max_area_m2"] = float(areas.mean())
-        row["fig1c_samples"] = int(k)
-    return row
-
-
-def _pool(rows: list[dict]) -> dict:
-    """Equal-weight pool of the heights (the paper pools 50 images at 1 m and 1.5 m)."""
-    keys = ["mean_area_m2", "mean_centroid_error_m", "mean_single_pose_area_m2"]
-    out = {k: float(np.mean([r[k] for r in rows])) for k in keys}
-    if all("mean_fig1c_max_area_m2" in r for r in rows):
-        out["mean_fig1c_max_area_m2"] = float(np.mean([r["mean_fig1c_max_area_m2"] for r in rows]))
-    out["height_m"] = "pooled"
-    return out
-
-
 def validate(*, fovs=(60.0, 70.0, 90.0), axes=("horizontal", "diagonal", "vertical"),
              heights=(1.0, 1.5), resolution=(640, 480), samples: int = 2000,
-             max_samples: int = 200, rng: int = 2014, yaw_samples: int = 5) -> dict:
-    """The Section VII-A table: one row per (FOV axis, FOV, height), plus pooled rows."""
+             max_samples: int = 200, rng: int = 2014, yaw_samples: int = 5) -> dict[str, Any]:
+    """The sensitivity table: one row per (FOV axis, FOV, height), plus pooled rows."""
     unc = Uncertainty.section_vii()
-    draws = _draws(samples, rng)
-    rows, pooled = [], []
+    draws = make_draws(samples, rng)
+    rows, pools = [], []
     for axis in axes:
         for fov in fovs:
             cam = Camera.from_fov(resolution[0], resolution[1], fov, axis=axis)
@@ -119,140 +49,161 @@ def validate(*, fovs=(60.0, 70.0, 90.0), axes=("horizontal", "diagonal", "vertic
                 r.update(fov_deg=float(fov), axis=axis, hfov_deg=cam.horizontal_fov_deg)
                 case.append(r)
             rows.extend(case)
-            p = _pool(case)
+            p = pooled(case)
             p.update(fov_deg=float(fov), axis=axis, hfov_deg=cam.horizontal_fov_deg)
-            pooled.append(p)
-    return {"paper": PAPER, "uncertainty": unc.to_dict(), "resolution": list(resolution),
-            "samples_per_case": samples, "rng": rng, "yaw_samples": yaw_samples,
-            "rows": rows, "pooled": pooled}
+            pools.append(p)
+    return {"resolution": list(resolution), "samples_per_case": samples, "rng": rng,
+            "yaw_samples": yaw_samples, "rows": rows, "pooled": pools}
 
 
-def _stat(camera_fov: float, axis: str, heights, unc, draws, key, resolution) -> float:
-    cam = Camera.from_fov(resolution[0], resolution[1], camera_fov, axis=axis)
-    extra = {"max_samples": draws["frac"].shape[0]} if key == "mean_fig1c_max_area_m2" else {}
-    return float(np.mean([evaluate_case(cam, h, unc, draws, **extra)[key] for h in heights]))
+def run(*, samples: int = 2000, fit_samples: int | None = None, centroid_samples: int = 1000,
+        grid: bool = True, sweep=(40, 50, 59, 70, 80, 90, 100, 110, 120)) -> dict[str, Any]:
+    """Everything the table shows: :func:`mgc.sensing.validation.section_vii_a` (with the
+    centroid analysis on ``centroid_samples`` draws) and, with ``grid``, :func:`validate`."""
+    out = section_vii_a(samples=samples, fit_samples=fit_samples,
+                        centroid_samples=centroid_samples, sweep=sweep)
+    if grid:
+        out["grid"] = validate(samples=samples)
+    return out
 
 
-def fov_matching(target: float = PAPER["mean_area_m2"], *, key: str = "mean_area_m2",
-                 axis: str = "horizontal", heights=(1.0, 1.5), resolution=(640, 480),
-                 samples: int = 2000, rng: int = 2014, lo: float = 30.0, hi: float = 140.0,
-                 tol: float = 0.25) -> dict:
-    """Bisect for the field of view (degrees, along ``axis``) at which the pooled statistic
-    ``key`` equals ``target``; ``fov_deg`` is ``None`` when it is not reached in ``[lo, hi]``."""
-    unc = Uncertainty.section_vii()
-    draws = _draws(samples, rng)
-    f_lo = _stat(lo, axis, heights, unc, draws, key, resolution) - target
-    f_hi = _stat(hi, axis, heights, unc, draws, key, resolution) - target
-    out = {"target": target, "key": key, "axis": axis, "heights_m": list(heights),
-           "range_deg": [lo, hi], "value_at_range": [f_lo + target, f_hi + target]}
-    if f_lo * f_hi > 0:
-        return {**out, "fov_deg": None}
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        f_mid = _stat(mid, axis, heights, unc, draws, key, resolution) - target
-        if (f_mid > 0) == (f_hi > 0):
-            hi, f_hi = mid, f_mid
-        else:
-            lo, f_lo = mid, f_mid
-    fov = 0.5 * (lo + hi)
-    cam = Camera.from_fov(resolution[0], resolution[1], fov, axis=axis)
-    others = {k: _stat(fov, axis, heights, unc, draws, k, resolution)
-              for k in ("mean_area_m2", "mean_centroid_error_m")}
-    return {**out, "fov_deg": fov, "hfov_deg": cam.horizontal_fov_deg,
-            "vfov_deg": cam.vertical_fov_deg, "dfov_deg": cam.diagonal_fov_deg, **others}
+def _f(x: float | None, fmt: str = ".3f") -> str:
+    return "-" if x is None else format(x, fmt)
 
 
-def _markdown(result: dict, matches: list[dict], seconds: float) -> str:
-    p = result["paper"]
+def markdown(result: dict[str, Any], seconds: float) -> str:
+    """The committed table (see the module docstring for its sections)."""
+    p = PAPER
+    u = result["uncertainty"]
     lines = [
-        "# Sensing model vs Section VII-A (Tokekar, Isler, Franchi, IROS 2014)",
-        "",
-        f"Bounds: ±5 px, ±5 cm per axis, ±pi/18 yaw, ±pi/48 roll and pitch; camera "
-        f"{result['resolution'][0]}x{result['resolution'][1]} px; {result['samples_per_case']} "
-        f"targets uniform over the image per case (common random numbers, seed {result['rng']}); "
-        f"true pose level, estimate = truth + uniform error in the bounds; yaw_samples = "
-        f"{result['yaw_samples']}. Generated by `analysis/sensing_validation.py` in "
-        f"{seconds:.0f} s.",
-        "",
+        "# Sensing model vs Section VII-A (Tokekar, Isler, Franchi, IROS 2014)", "",
+        f"Bounds ±{u['pixels']:g} px, ±{100 * u['x']:g} cm per axis, ±pi/18 yaw, ±pi/48 roll and "
+        f"pitch; camera {result['resolution'][0]}x{result['resolution'][1]} px; "
+        f"{result['samples']} targets uniform over the image per case (common random numbers, "
+        f"seed {result['rng']}); true pose level, estimate = truth + uniform error in the "
+        "bounds (`mgc.sensing.validation`). Generated by `analysis/sensing_validation.py` in "
+        f"{seconds:.0f} s; figure `sensing_validation.png`.", "",
         f"Paper: mean area **{p['mean_area_m2']} m^2**, mean centroid error "
         f"**{p['mean_centroid_error_m']} m** (std {p['std_centroid_error_m']} m), "
-        f"{p['images']} images at 1 m and 1.5 m.",
-        "",
-        "| FOV axis | FOV (deg) | HFOV (deg) | height (m) | mean area (m^2) | std | "
-        "Fig. 1(c) max area (m^2) | centroid error (m) | std | single-pose area (m^2) | "
-        "largest single-pose (m^2) | 0.46 / largest single | union / single | contained |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for r in result["rows"]:
-        lines.append(
-            f"| {r['axis']} | {r['fov_deg']:g} | {r['hfov_deg']:.1f} | {r['height_m']:g} | "
-            f"{r['mean_area_m2']:.3f} | {r['std_area_m2']:.3f} | "
-            f"{r.get('mean_fig1c_max_area_m2', float('nan')):.3f} | "
-            f"{r['mean_centroid_error_m']:.3f} | {r['std_centroid_error_m']:.3f} | "
-            f"{r['mean_single_pose_area_m2']:.5f} | {r['max_single_pose_area_m2']:.5f} | "
-            f"{p['mean_area_m2'] / r['max_single_pose_area_m2']:.0f} | "
-            f"{r['union_over_single_pose']:.0f} | "
-            f"{100 * r['contained_fraction']:.2f}% |")
-    lines += ["", "Pooled over both heights (equal weight):", "",
-              "| FOV axis | FOV (deg) | mean area (m^2) | Fig. 1(c) max area (m^2) | "
-              "centroid error (m) | paper area / model | paper error / model |",
+        f"{p['images']} images at 1 m and 1.5 m. **The paper states no field of view.**", "",
+        "## 1. The camera of the paper's footprint (a prediction: nothing fitted)", "",
+        f"Section VII-B: a footprint of radius sqrt(2) m at 2.5 m, so a half-angle of "
+        f"atan(sqrt(2)/2.5) = {result['footprint_half_angle_deg']:.2f} deg. Read as the "
+        "footprint's half-width (horizontal) or its half-diagonal (the image inscribed in the "
+        "disk):", "",
+        "| reading | HFOV x VFOV (deg) | height (m) | mean area (m^2) | Fig. 1(c) max area "
+        "(m^2) | centroid error (m) | std (m) | paper area / model | paper error / model |",
+        "|---|---|---|---|---|---|---|---|---|"]
+    for axis, fp in result["footprint_camera"].items():
+        cam = fp["camera"]
+        for r in [*fp["rows"], fp["pooled"]]:
+            lines.append(
+                f"| {axis} | {cam['horizontal_fov_deg']:.1f} x {cam['vertical_fov_deg']:.1f} | "
+                f"{r['height_m']} | {r['mean_area_m2']:.3f} | "
+                f"{_f(r.get('mean_fig1c_max_area_m2'))} | {r['mean_centroid_error_m']:.3f} | "
+                f"{r['std_centroid_error_m']:.3f} | "
+                f"{p['mean_area_m2'] / r['mean_area_m2']:.2f} | "
+                f"{p['mean_centroid_error_m'] / r['mean_centroid_error_m']:.2f} |")
+    lines += ["", "## 2. The field of view fitted to 0.46 m^2 (a fit, not a match)", "",
+              "Bisection on the horizontal field of view of the pooled (or single-height) "
+              "mean area:", "",
+              "| heights (m) | fitted HFOV (deg) | half-angle (deg) | HFOV x VFOV (diag) | "
+              "area there (m^2) | centroid error there (m) | std (m) |",
               "|---|---|---|---|---|---|---|"]
-    for r in result["pooled"]:
-        lines.append(
-            f"| {r['axis']} | {r['fov_deg']:g} | {r['mean_area_m2']:.3f} | "
-            f"{r.get('mean_fig1c_max_area_m2', float('nan')):.3f} | "
-            f"{r['mean_centroid_error_m']:.3f} | {p['mean_area_m2'] / r['mean_area_m2']:.2f} | "
-            f"{p['mean_centroid_error_m'] / r['mean_centroid_error_m']:.2f} |")
-    lines += ["", "Field of view that reproduces the paper's numbers (bisection):", "",
-              "| statistic | target | FOV axis | heights (m) | FOV (deg) | HFOV x VFOV (diag) | "
-              "area there (m^2) | centroid error there (m) |", "|---|---|---|---|---|---|---|---|"]
-    for m in matches:
+    for m in result["fitted_fov"]:
         if m["fov_deg"] is None:
-            lines.append(f"| {m['key']} | {m['target']} | {m['axis']} | {m['heights_m']} | "
-                         f"not reached in {m['range_deg']} (values {m['value_at_range'][0]:.3f}"
-                         f"-{m['value_at_range'][1]:.3f}) | | | |")
+            lines.append(f"| {m['heights_m']} | not reached in {m['range_deg']} | | | | | |")
         else:
-            lines.append(f"| {m['key']} | {m['target']} | {m['axis']} | {m['heights_m']} | "
-                         f"{m['fov_deg']:.1f} | {m['hfov_deg']:.0f} x {m['vfov_deg']:.0f} "
-                         f"({m['dfov_deg']:.0f}) | {m['mean_area_m2']:.3f} | "
-                         f"{m['mean_centroid_error_m']:.3f} |")
-    rows = result["rows"]
-    big = [p["mean_area_m2"] / r["max_single_pose_area_m2"] for r in rows]
-    union = [r["union_over_single_pose"] for r in rows]
-    area_match = [m for m in matches if m["key"] == "mean_area_m2" and m["fov_deg"] is not None]
-    err_there = [m["mean_centroid_error_m"] for m in area_match]
-    err_match = [m for m in matches if m["key"] == "mean_centroid_error_m" and m["fov_deg"]]
-    factor = (f"{err_match[0]['mean_area_m2'] / p['mean_area_m2']:.1f} times too large "
-              f"({err_match[0]['mean_area_m2']:.2f} m^2)") if err_match else "far too large"
-    lines += ["", f"Reading: the union over the pose box (not a single pose) is what reaches the "
-              f"paper's 0.46 m^2 -- even the largest single-pose backprojection of the ±5 px "
-              f"square is {min(big):.0f}-{max(big):.0f} times smaller than 0.46 m^2, while the "
-              f"union is {min(union):.0f}-{max(union):.0f} times the mean single-pose area. "
-              "The mean area grows with the field of view (targets sit farther off-nadir, so "
-              "yaw and tilt errors move them more). No field of view matches both numbers: "
-              "where the mean area is 0.46 m^2 the model's centroid error is "
-              f"{min(err_there, default=float('nan')):.2f}-"
-              f"{max(err_there, default=float('nan')):.2f}"
-              " m, about half the paper's 0.28 m (whose std, 0.3 m, also exceeds what regions of "
-              "this size allow), and the model reaches 0.28 m only at a field of view whose "
-              f"regions are {factor}.", ""]
-    return "\n".join(lines)
+            lines.append(f"| {m['heights_m']} | {m['fov_deg']:.1f} ± {m['tolerance_deg']:g} | "
+                         f"{m['half_angle_deg']:.1f} | {m['hfov_deg']:.0f} x "
+                         f"{m['vfov_deg']:.0f} ({m['dfov_deg']:.0f}) | {m['mean_area_m2']:.3f} | "
+                         f"{m['mean_centroid_error_m']:.3f} | {m['std_centroid_error_m']:.3f} |")
+    lines += ["", "## 3. The centroid-error gap, by error source", "",
+              "Pooled mean centroid error (m). *none*: no true error (quantisation only); "
+              "*alone*: only that source's true error (the region always uses every stated "
+              "bound); *all*: every source, uniform in its bounds (the model); *corners*: every "
+              "error at its bound (the worst the stated bounds allow). *scale for 0.28 m*: the "
+              "factor by which that source's true errors must exceed its stated bound (the "
+              "others as stated) for the mean error to reach the paper's 0.28 m.", "",
+              "| camera | samples | none | pixels alone | position alone | yaw alone | roll and "
+              "pitch alone | all | corners | scale for 0.28 m: pixels | position | yaw | roll "
+              "and pitch | all together |", "|---|---|---|---|---|---|---|---|---|---|---|---|"
+              "---|---|"]
+    for name, c in result["centroid"].items():
+        a, s = c["alone"], c["scale_needed"]
+        lines.append(
+            f"| {name} (HFOV {c['camera']['horizontal_fov_deg']:.1f} deg) | {c['samples']} | "
+            f"{c['none']:.3f} | {a['pixels']:.3f} | {a['position']:.3f} | {a['yaw']:.3f} | "
+            f"{a['roll and pitch']:.3f} | {c['all']:.3f} | {c['corners']:.3f} | "
+            + " | ".join(f"x{s[k]:.1f}" if s[k] else "not by the cap"
+                         for k in ("pixels", "position", "yaw", "roll and pitch", "all"))
+            + " |")
+    fp = result["footprint_camera"]["horizontal"]["pooled"]
+    fit = result["fitted_fov"][0]
+    cfp = result["centroid"]["footprint camera"]
+    s = cfp["scale_needed"]
+    lines += ["", "Reading. At the camera the paper's footprint implies, the model predicts a "
+              f"mean area of {fp['mean_area_m2']:.2f} m^2 and a centroid error of "
+              f"{fp['mean_centroid_error_m']:.2f} m, {p['mean_area_m2'] / fp['mean_area_m2']:.1f} "
+              f"and {p['mean_centroid_error_m'] / fp['mean_centroid_error_m']:.1f} times below the "
+              "paper's numbers."]
+    if fit["fov_deg"] is not None:
+        lines[-1] += (f" The area reaches 0.46 m^2 only at a fitted HFOV of "
+                      f"{fit['fov_deg']:.1f} deg (half-angle {fit['half_angle_deg']:.1f} deg, "
+                      f"against {result['footprint_half_angle_deg']:.1f} deg from the "
+                      "footprint); even there the centroid error is "
+                      f"{fit['mean_centroid_error_m']:.2f} m, about half the paper's 0.28 m.")
+    lines[-1] += (
+        " With errors inside the stated bounds the gap cannot close: every error at its bound "
+        f"gives {cfp['corners']:.2f} m at the footprint camera. Reaching 0.28 m takes true "
+        f"errors beyond the stated bounds: roll and pitch x{_f(s['roll and pitch'], '.1f')} "
+        f"(±{3.75 * (s['roll and pitch'] or 0):.0f} deg), or position "
+        f"x{_f(s['position'], '.1f')} (±{5 * (s['position'] or 0):.0f} cm per axis, e.g. a "
+        "latency between the images and the motion capture), or yaw "
+        f"x{_f(s['yaw'], '.1f')}, or every source x{_f(s['all'], '.1f')}; pixel noise would need "
+        f"x{_f(s['pixels'], '.0f')}. Unmodelled effects that act this way: lens distortion and "
+        "calibration error (the model is an ideal pinhole), image/motion-capture "
+        "synchronisation while the robot moves, a camera mount not aligned with the body, and "
+        "ball detections off the ball's centre. The paper's std (0.3 m) above its mean also "
+        "points to a heavy tail (occasional gross errors), which errors uniform in bounded "
+        f"boxes cannot produce: the model's std/mean is "
+        f"{fp['std_centroid_error_m'] / fp['mean_centroid_error_m']:.2f}.")
+    if "grid" in result:
+        g = result["grid"]
+        lines += ["", "## 4. Sensitivity to the field of view and the image axis it spans", "",
+                  "| FOV axis | FOV (deg) | HFOV (deg) | height (m) | mean area (m^2) | std | "
+                  "Fig. 1(c) max area (m^2) | centroid error (m) | std | single-pose area "
+                  "(m^2) | union / single | contained |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in g["rows"]:
+            lines.append(
+                f"| {r['axis']} | {r['fov_deg']:g} | {r['hfov_deg']:.1f} | {r['height_m']:g} | "
+                f"{r['mean_area_m2']:.3f} | {r['std_area_m2']:.3f} | "
+                f"{_f(r.get('mean_fig1c_max_area_m2'))} | {r['mean_centroid_error_m']:.3f} | "
+                f"{r['std_centroid_error_m']:.3f} | {r['mean_single_pose_area_m2']:.5f} | "
+                f"{r['union_over_single_pose']:.0f} | {100 * r['contained_fraction']:.2f}% |")
+        big = [p["mean_area_m2"] / r["max_single_pose_area_m2"] for r in g["rows"]]
+        lines += ["", f"The union over the pose box is what reaches areas of this order: the "
+                  f"largest single-pose backprojection of the ±5 px square is {min(big):.0f}-"
+                  f"{max(big):.0f} times smaller than 0.46 m^2. Every true target lay in its "
+                  "region (*contained*)."]
+    return "\n".join(lines) + "\n"
 
 
 def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--samples", type=int, default=2000)
+    parser.add_argument("--centroid-samples", type=int, default=1000)
+    args = parser.parse_args(argv)
     t0 = time.perf_counter()
-    result = validate()
-    matches = [fov_matching(axis=a, heights=h) for a in ("horizontal", "diagonal")
-               for h in ((1.0, 1.5), (1.5,), (1.0,))]
-    matches.append(fov_matching(key="mean_fig1c_max_area_m2", axis="horizontal", samples=300))
-    matches.append(fov_matching(PAPER["mean_centroid_error_m"], key="mean_centroid_error_m",
-                                axis="horizontal"))
+    result = run(samples=args.samples, centroid_samples=args.centroid_samples)
     seconds = time.perf_counter() - t0
-    result["fov_matching"] = matches
     result["seconds"] = seconds
     RESULTS.mkdir(parents=True, exist_ok=True)
-    (RESULTS / "sensing_validation.json").write_text(json.dumps(result, indent=1) + "\n")
-    (RESULTS / "sensing_validation.md").write_text(_markdown(result, matches, seconds))
+    for ext in (".png", ".svg"):
+        plot_section_vii_a(result, RESULTS / f"sensing_validation{ext}")
+    write_text_atomic(RESULTS / "sensing_validation.json", json.dumps(result, indent=1) + "\n")
+    write_text_atomic(RESULTS / "sensing_validation.md", markdown(result, seconds))
     print(f"wrote {RESULTS / 'sensing_validation.md'} ({seconds:.0f} s)")
     return 0
 

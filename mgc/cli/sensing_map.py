@@ -3,9 +3,11 @@
 Renders the maximum uncertainty-region area over true target positions ``[x, y, 0]`` for a
 camera whose pose is estimated at ``[0, 0, ALTITUDE]`` m, level, with ``±PIXELS`` pixel noise
 and the Section VII-A pose bounds (±5 cm, ±pi/18 yaw, ±pi/48 roll and pitch), for a stated
-camera (default 640x480 px, 60 degree horizontal field of view). The PNG goes to ``--out``
-(default ``sensing-map.png``; with ``--json`` and no ``--out`` no PNG is written) and a summary
-is printed, or the whole grid as JSON with ``--json``.
+camera (default 640x480 px, 60 degree horizontal field of view). The figure goes to ``--out``
+in the format its extension names (.png, .pdf, .svg, .eps, .ps; ``--dpi`` for raster; default
+``sensing-map.png``; with ``--json`` and no ``--out`` no figure is written) and a summary is
+printed, or the whole grid as JSON with ``--json``. A bad extension is refused (exit 2) before
+any work.
 """
 
 from __future__ import annotations
@@ -27,8 +29,11 @@ def _resolution(text: str) -> tuple[int, int]:
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", metavar="FILE.png", default=None,
-                        help="PNG to write (default sensing-map.png, none with --json)")
+    parser.add_argument("--out", metavar="FILE", default=None,
+                        help="figure to write; the extension (.png, .pdf, .svg, .eps, .ps) "
+                             "chooses the format (default: sensing-map.png, none with --json)")
+    parser.add_argument("--dpi", type=float, default=None,
+                        help="resolution of a raster figure (default: the house style's 200)")
     parser.add_argument("--json", action="store_true", help="print the grid and summary as JSON")
     parser.add_argument("--altitude", type=float, default=5.0,
                         help="estimated camera height in metres (default 5)")
@@ -54,18 +59,25 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from mgc.sensing import Camera, Pose, Uncertainty, plot_uncertainty_map, uncertainty_map
 
+    from mgc.errors import InvalidArgumentError
+    from mgc.plotting import check_path
+
+    out = args.out if args.out is not None else (None if args.json else "sensing-map.png")
+    if out is not None:
+        check_path(out, dpi=args.dpi)
+    elif args.dpi is not None:
+        raise InvalidArgumentError("--dpi", args.dpi, "applies only when a figure is written")
     camera = Camera.from_fov(args.resolution[0], args.resolution[1], args.fov, axis=args.fov_axis)
     pose = Pose(0.0, 0.0, args.altitude)
     unc = Uncertainty(pixels=args.pixels, x=args.position, y=args.position, z=args.position,
                       roll=math.radians(args.tilt), pitch=math.radians(args.tilt),
                       yaw=math.radians(args.yaw))
     smap = uncertainty_map(camera, pose, unc, grid=args.grid, statistic=args.statistic)
-    out = args.out if args.out is not None else (None if args.json else "sensing-map.png")
     if out is not None:
-        plot_uncertainty_map(smap, out)
+        plot_uncertainty_map(smap, out, dpi=args.dpi)
     if args.json:
         doc = smap.to_dict()
-        doc["png"] = out
+        doc["figure"] = out
         print(json.dumps(doc))
         return 0
     s = smap.summary()

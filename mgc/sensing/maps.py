@@ -77,6 +77,10 @@ def uncertainty_map(camera: Camera | None = None, pose: Pose | None = None,
 
     ``statistic="max"`` is the paper's maximum over every possible measurement;
     ``"nominal"`` uses the pixel the target falls in seen from the estimate.
+
+    >>> m = uncertainty_map(grid=3)
+    >>> m.area.shape, bool(m.in_view[1, 1]), bool(0.5 < m.area[1, 1] < 2.0)
+    ((3, 3), True, True)
     """
     camera = DEFAULT_CAMERA if camera is None else camera
     pose = Pose(0.0, 0.0, 5.0) if pose is None else pose
@@ -108,34 +112,29 @@ def uncertainty_map(camera: Camera | None = None, pose: Pose | None = None,
                       uncertainty, statistic, int(yaw_samples))
 
 
-def plot_uncertainty_map(smap: SensingMap, path: str | Path) -> Path:
-    """Draw ``smap`` (colour bar in m^2, axes in metres) to a PNG at ``path``."""
-    import matplotlib
+def plot_uncertainty_map(smap: SensingMap, path: str | Path, *, dpi: float | None = None
+                         ) -> Path:
+    """Draw ``smap`` (colour bar in m^2, axes in metres) to ``path``; the format comes from the
+    extension (:mod:`mgc.plotting`: ``.png``, ``.pdf``, ``.svg``, ...; ``dpi`` for raster)."""
+    from mgc import plotting
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    path = Path(path)
+    plotting.check_path(path, dpi=dpi)
     data = np.ma.masked_where(~smap.in_view, smap.area)
-    fig, ax = plt.subplots(figsize=(6.4, 5.0), dpi=110)
-    try:
-        mesh = ax.pcolormesh(smap.xs, smap.ys, data, shading="nearest", cmap="viridis")
+    u, p, cam = smap.uncertainty, smap.pose, smap.camera
+    title = (f"{'Maximum' if smap.statistic == 'max' else 'Nominal'} uncertainty-region area, "
+             f"camera at [{p.x:g}, {p.y:g}, {p.z:g}] m")
+    caption = (f"±{u.pixels:g} px, ±{100 * u.x:g} cm, ±{math.degrees(u.yaw):.1f}° yaw, "
+               f"±{math.degrees(u.roll):.2f}° roll and pitch; {cam.width_px}x{cam.height_px} "
+               f"px, HFOV {cam.horizontal_fov_deg:.0f}°. Fig. 1(c) of Tokekar, Isler, Franchi "
+               "(2014); grey: out of view.")
+    with plotting.figure(path, width="column", aspect=0.9, title=title, caption=caption,
+                         dpi=dpi) as (fig, ax):
+        ax.grid(False)
+        ax.set_facecolor("0.9")
+        mesh = ax.pcolormesh(smap.xs, smap.ys, data, shading="nearest", cmap="viridis",
+                             rasterized=True)
         bar = fig.colorbar(mesh, ax=ax)
-        bar.set_label("uncertainty-region area (m$^2$)")
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
+        bar.set_label("region area (m$^2$)")
         ax.set_aspect("equal")
-        u = smap.uncertainty
-        p = smap.pose
-        ax.set_title(
-            f"{'maximum' if smap.statistic == 'max' else 'nominal'} region area, camera at "
-            f"[{p.x:g}, {p.y:g}, {p.z:g}] m\n"
-            f"±{u.pixels:g} px, ±{100 * u.x:g} cm, ±{math.degrees(u.yaw):.1f}° yaw, "
-            f"±{math.degrees(u.roll):.2f}° roll/pitch; {smap.camera.width_px}x"
-            f"{smap.camera.height_px} px, HFOV {smap.camera.horizontal_fov_deg:.0f}°",
-            fontsize=9)
-        fig.tight_layout()
-        fig.savefig(path)
-    finally:
-        plt.close(fig)
-    return path
+        plotting.axis_labels(ax, "x (m)", "y (m)")
+    return Path(path)

@@ -20,8 +20,9 @@ Three functions return data; three draw it through :mod:`mgc.plotting`:
     optimum's bounds against the time resolution. :func:`mgc.theory.line_world.plot_traces`
     draws ``Q(t)`` and ``Q*(t)`` for one row.
 
-Presets: :data:`QUICK` (minutes on 2 cores) and :data:`FULL` (the committed benchmark,
-``benchmarks/bench_theory.py``).
+Presets: :data:`QUICK` (well under a minute on 2 cores) and :data:`FULL` (the committed
+benchmark, ``benchmarks/bench_theory.py``). :func:`write_theory_section` runs a preset and
+writes every figure and table of the report's Theory section into a folder.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ from mgc.validation import check_float, check_int, check_positive
 
 __all__ = ["QUICK", "FULL", "construction_table", "escape_bound", "tracker_row",
            "tracker_study", "TrackerStudy", "plot_construction", "plot_tracker_study",
-           "plot_convergence"]
+           "plot_convergence", "write_theory_section"]
 
 #: Parameters of a quick run (the report's ``--quick``).
 QUICK: dict[str, Any] = {"alphas": (0.25, 0.5), "betas": (0.5, 1.0), "steps": 200,
@@ -202,7 +203,8 @@ class TrackerStudy:
     @property
     def claims_hold(self) -> dict[str, bool]:
         """Whether the construction claim and the control claim held on every row (the control
-        claim is not expected at ``alpha = 1``, see the module docstring of the markdown)."""
+        claim only where ``alpha < 1``: at ``alpha = 1`` no finite speed can keep it, see
+        :func:`tracker_study`)."""
         return {"construction": all(r["claim_construction"] for r in self.rows),
                 "control (alpha < 1)": all(r["claim_control"] for r in self.rows
                                            if r["alpha"] < 1)}
@@ -401,3 +403,85 @@ def plot_convergence(convergences: dict[str, OfflineConvergence], path: str | Pa
         plotting.axis_labels(ax, "time steps on the horizon", r"$\min_t Q/Q^*$")
         plotting.legend(ax, outside=False, fontsize=6)
     return Path(path)
+
+
+def _write_csv(path: Path, rows: list[dict[str, Any]], columns: Sequence[str]) -> Path:
+    import csv
+    import io
+
+    from mgc.files import write_text_atomic
+
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(columns), extrasaction="ignore",
+                            lineterminator="\n")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({c: r.get(c) for c in columns})
+    write_text_atomic(path, buf.getvalue())
+    return path
+
+
+def write_theory_section(out_dir: str | Path, *, preset: str = "quick",
+                         formats: Sequence[str] = ("png", "svg"), dpi: float | None = None,
+                         ks: Sequence[int] = (3, 4, 5, 6, 8), progress: bool = False
+                         ) -> dict[str, Any]:
+    """Run the Theory studies (``preset`` ``"quick"`` or ``"full"``) and write into
+    ``out_dir`` (which must exist): the figures ``theory_theorem1``, ``theory_trackers``,
+    ``theory_convergence`` and ``theory_construction_k5`` in each of ``formats``, and the
+    tables ``theory_construction.csv`` and ``theory_trackers.csv``. Returns the file names,
+    the claims (per row and overall), the markdown of the tracker table and the study itself.
+
+    The figures' row is ``alpha = 0.5, beta = 1`` (both presets have it).
+    """
+    from mgc.errors import InvalidArgumentError
+    from mgc.plotting import check_path
+    from mgc.theory.line_world import plot_traces
+    from mgc.validation import check_choice
+
+    out = Path(out_dir)
+    if not out.is_dir():
+        raise InvalidArgumentError("out_dir", str(out), "must be an existing folder")
+    params = dict({"quick": QUICK, "full": FULL}[check_choice("preset", preset,
+                                                              ("quick", "full"))])
+    for fmt in formats:  # refuse a bad format before the work
+        check_path(out / f"check.{fmt}", dpi=dpi)
+    table = construction_table(ks, samples=40)
+    study = tracker_study(keep_traces=True, progress=progress, **params)
+    row = next(r for r in study.rows if r["alpha"] == 0.5 and r["beta"] == 1.0)
+    tr = row["_traces"]
+    inst = construct(row["alpha"], row["beta"])
+    figures: list[str] = []
+    for fmt in formats:
+        construction = [tr[("construction", n)] for n in GREEDY]
+        construction.append(tr[("construction", "offline")].final.trace)
+        control = [tr[("control", n)] for n in GREEDY if ("control", n) in tr]
+        if ("control", "offline") in tr:
+            control.append(tr[("control", "offline")].final.trace)
+        convs = {r"construction": tr[("construction", "offline")]}
+        if ("control", "offline") in tr:
+            convs[f"control, {row['control_factor']:g}x speed"] = tr[("control", "offline")]
+        for path in (plot_traces(construction, out / f"theory_theorem1.{fmt}", inst,
+                                 control=control, dpi=dpi),
+                     plot_tracker_study(study, out / f"theory_trackers.{fmt}", dpi=dpi),
+                     plot_convergence(convs, out / f"theory_convergence.{fmt}", dpi=dpi),
+                     plot_construction(construct(0.5, 1.0, k=5),
+                                       out / f"theory_construction_k5.{fmt}", dpi=dpi)):
+            figures.append(path.name)
+    flat = []
+    for r in study.rows:
+        f = {k: v for k, v in r.items() if not isinstance(v, (dict, list)) and k[0] != "_"}
+        f.update({f"offline_{k}": r["offline"][k] for k in ("lower", "upper", "steps")})
+        co = r.get("control_offline") or {}
+        f.update({f"control_offline_{k}": co.get(k) for k in ("lower", "upper", "steps")})
+        flat.append(f)
+    tcols = ["k", "n", "alpha", "beta", "target_speed", "d12", "d23", "spacing", "tau", "ok",
+             "essential_steps", "travel_margin"]
+    scols = ["alpha", "beta", "target_speed", "chase_min", "look-ahead_min", "offline_lower",
+             "offline_upper", "offline_steps", "claim_construction", "control_factor",
+             "control_offline_lower", "control_offline_upper", "control_offline_steps",
+             "chase_keep_factor", "look-ahead_keep_factor", "claim_control"]
+    tables = [_write_csv(out / "theory_construction.csv", table, tcols).name,
+              _write_csv(out / "theory_trackers.csv", flat, scols).name]
+    return {"figures": figures, "tables": tables, "claims": study.claims_hold,
+            "construction_all_verified": all(r["ok"] for r in table),
+            "markdown": study.markdown(), "study": study}

@@ -8,7 +8,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -21,7 +20,7 @@ def _load(relpath: str):
     return module
 
 
-def test_validation_section_vii_a_reduced():
+def test_validation_sensitivity_grid_reduced():
     v = _load("analysis/sensing_validation.py")
     res = v.validate(fovs=(60.0, 90.0), axes=("horizontal",), samples=300, max_samples=20)
     rows = res["rows"]
@@ -36,17 +35,26 @@ def test_validation_section_vii_a_reduced():
         assert r["union_over_single_pose"] > 100  # the union, not a single pose
         assert r["mean_fig1c_max_area_m2"] >= r["mean_area_m2"] * 0.9
         assert 0.02 < r["mean_centroid_error_m"] < 0.28
-    md = v._markdown(res, [], 1.0)
-    assert "0.46" in md and "| horizontal | 90 |" in md
 
 
-def test_validation_fov_matching_reduced():
+def test_validation_table_reduced(tmp_path):
     v = _load("analysis/sensing_validation.py")
-    m = v.fov_matching(samples=150, heights=(1.5,), tol=2.0)
-    assert m["fov_deg"] is not None and 70 < m["fov_deg"] < 110
-    assert m["mean_area_m2"] == pytest.approx(0.46, rel=0.1)
-    none = v.fov_matching(5.0, samples=50, heights=(1.0,), lo=40, hi=60)
-    assert none["fov_deg"] is None
+    res = v.run(samples=120, fit_samples=60, centroid_samples=40, grid=False, sweep=(59, 100))
+    md = v.markdown(res, 1.0)
+    for needle in ("states no field of view", "29.50 deg", "a fit, not a match",
+                   "scale for 0.28 m", "| horizontal | 59.0 x 46.0 | pooled |", "Reading."):
+        assert needle in md
+    assert "## 4." not in md  # no grid asked for
+    from mgc.sensing.validation import plot_section_vii_a
+
+    assert plot_section_vii_a(res, tmp_path / "v.pdf").read_bytes()[:4] == b"%PDF"
+
+
+def test_fig1c_script_reduced(tmp_path):
+    f = _load("analysis/sensing_fig1c.py")
+    smap, written = f.fig1c(grid=4, out=tmp_path / "fig1c")
+    assert [p.suffix for p in written] == [".png", ".svg"]
+    assert smap.summary()["points_in_view"] > 0
 
 
 def test_approximation_reduced():
@@ -69,6 +77,7 @@ def test_tradeoff_reduced(tmp_path):
     climb = t.climb_candidates(n_targets=200)
     assert len(climb["labels"]) == 27 and set(climb["end_altitude_m"]) == {1.0, 3.0, 5.0}
     assert t.plot(res, tmp_path / "t.png").read_bytes()[:4] == b"\x89PNG"
+    assert t.plot(res, tmp_path / "t.svg").read_bytes()[:5] == b"<?xml"
     assert "| 3 |" in t._markdown(res, climb, 1.0)
 
 

@@ -22,7 +22,7 @@ def test_json_without_out_writes_no_png(tmp_path, capsys, monkeypatch):
     assert main(["sensing-map", "--json", "--grid", "4", "--altitude", "3",
                  "--statistic", "nominal"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert doc["png"] is None and doc["pose"][2] == 3 and doc["statistic"] == "nominal"
+    assert doc["figure"] is None and doc["pose"][2] == 3 and doc["statistic"] == "nominal"
     assert doc["camera"]["horizontal_fov_deg"] == pytest.approx(60)
     assert list(tmp_path.iterdir()) == []
 
@@ -41,6 +41,28 @@ def test_bad_values_are_one_line_and_exit_2(argv, needle, capsys):
     assert main(["sensing-map", "--json", *argv]) == 2
     err = capsys.readouterr().err.strip()
     assert needle in err and "\n" not in err and "Traceback" not in err
+
+
+def test_vector_output_and_dpi(tmp_path, capsys):
+    pdf, lo, hi = tmp_path / "m.pdf", tmp_path / "lo.png", tmp_path / "hi.png"
+    assert main(["sensing-map", "--out", str(pdf), "--grid", "4"]) == 0
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+    assert main(["sensing-map", "--out", str(lo), "--grid", "4", "--dpi", "40"]) == 0
+    assert main(["sensing-map", "--out", str(hi), "--grid", "4", "--dpi", "160"]) == 0
+    assert hi.stat().st_size > 2 * lo.stat().st_size
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--out", "map.jpg"], "extension"), (["--out", "m.png", "--dpi", "-1"], "dpi"),
+    (["--json", "--dpi", "100"], "--dpi"), (["--out", "nodir/m.png"], "folder"),
+])
+def test_bad_figure_arguments_exit_2_before_work(argv, needle, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["sensing-map", "--grid", "3", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err and "\n" not in err
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_bad_option_syntax_exits_2(capsys):

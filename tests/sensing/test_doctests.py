@@ -8,7 +8,8 @@ import importlib
 import pytest
 
 MODULES = ["mgc.sensing.camera", "mgc.sensing.footprint", "mgc.sensing.backprojection",
-           "mgc.sensing.quality", "mgc.sensing.trajectories", "mgc.sensing._hull"]
+           "mgc.sensing.quality", "mgc.sensing.trajectories", "mgc.sensing._hull",
+           "mgc.sensing.maps", "mgc.sensing.validation"]
 
 
 @pytest.mark.parametrize("name", MODULES)

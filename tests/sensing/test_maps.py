@@ -33,6 +33,17 @@ def test_map_to_dict_is_json_and_plot_writes_a_png(tmp_path):
     assert None in flat and all(v is None or v > 0 for v in flat)
     out = plot_uncertainty_map(m, tmp_path / "map.png")
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert plot_uncertainty_map(m, tmp_path / "map.pdf").read_bytes()[:5] == b"%PDF-"
+    assert plot_uncertainty_map(m, tmp_path / "map.svg").read_bytes()[:5] == b"<?xml"
+    small = plot_uncertainty_map(m, tmp_path / "small.png", dpi=40).stat().st_size
+    assert small < out.stat().st_size
+
+
+def test_plot_refuses_a_bad_extension(tmp_path):
+    m = uncertainty_map(grid=3)
+    with pytest.raises(InvalidArgumentError, match="extension"):
+        plot_uncertainty_map(m, tmp_path / "map.jpg")
+    assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.parametrize("kwargs,field", [({"grid": 1}, "grid"), ({"statistic": "mean"},

@@ -85,3 +85,19 @@ def test_doctests_of_study_and_theorem1():
     for module in (S, theorem1, line_world):
         failures, tried = doctest.testmod(module, verbose=False)
         assert failures == 0 and tried > 0
+
+
+def test_write_theory_section(tmp_path, monkeypatch):
+    monkeypatch.setattr(S, "QUICK", {"alphas": (0.5,), "betas": (1.0,), "steps": 30,
+                                     "dp_max_steps": 64, "control_factors": (4, 8)})
+    out = S.write_theory_section(tmp_path, formats=("png",), dpi=50, ks=(3, 4))
+    assert sorted(out["figures"]) == ["theory_construction_k5.png", "theory_convergence.png",
+                                      "theory_theorem1.png", "theory_trackers.png"]
+    assert out["tables"] == ["theory_construction.csv", "theory_trackers.csv"]
+    assert out["claims"]["construction"] and out["construction_all_verified"]
+    lines = (tmp_path / "theory_trackers.csv").read_text().splitlines()
+    assert lines[0].startswith("alpha,beta,") and len(lines) == 2
+    with pytest.raises(InvalidArgumentError, match="extension"):
+        S.write_theory_section(tmp_path, formats=("jpg",))
+    with pytest.raises(InvalidArgumentError, match="preset"):
+        S.write_theory_section(tmp_path, preset="medium")
