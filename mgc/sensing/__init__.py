@@ -11,8 +11,10 @@ Modules: :mod:`~mgc.sensing.camera` (Camera, Pose, Uncertainty, projection, conv
 :mod:`~mgc.sensing.backprojection` (pixel and pixel-square backprojection, uncertainty
 region), :mod:`~mgc.sensing.quality` (named quality functions and the plug-in
 :func:`trajectory_qualities`), :mod:`~mgc.sensing.trajectories` (candidates that may change
-altitude) and :mod:`~mgc.sensing.maps` (Fig. 1(c)). Importing this package loads numpy only;
-shapely and matplotlib load when a polygon or a plot is asked for.
+altitude), :mod:`~mgc.sensing.maps` (Fig. 1(c)) and :mod:`~mgc.sensing.validation` (the model
+against Section VII-A: the camera of the paper's footprint, the fitted field of view, the
+centroid-error gap; import it explicitly). Importing this package loads numpy only; shapely
+and matplotlib load when a polygon or a plot is asked for.
 """
 
 from mgc.sensing.backprojection import (APPROXIMATION_NOTE, DEFAULT_YAW_SAMPLES, Regions,

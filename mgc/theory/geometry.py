@@ -49,6 +49,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mgc.errors import InvalidArgumentError
+from mgc.validation import check_float, check_int, check_positive
 
 __all__ = [
     "VIEW_RTOL",
@@ -80,20 +81,9 @@ def check_geometry(z_min: float, phi: float) -> tuple[float, float]:
 
     Raises :class:`mgc.errors.InvalidArgumentError` naming the field and value otherwise.
     """
-    try:
-        z = float(z_min)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError("z_min", z_min, "must be a real number > 0") from None
-    try:
-        f = float(phi)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError("phi", phi, "must be a real number in (0, pi/2)") from None
-    if not (math.isfinite(z) and z > 0):
-        raise InvalidArgumentError("z_min", z_min, "must be a finite number > 0")
-    if not (0 < f < math.pi / 2):
-        raise InvalidArgumentError(
-            "phi", phi, "must satisfy 0 < phi < pi/2 (the half-angle of view, in radians)"
-        )
+    z = check_positive("z_min", z_min)
+    f = check_float("phi", phi, minimum=0.0, maximum=math.pi / 2, strict_minimum=True,
+                    strict_maximum=True)
     return z, f
 
 
@@ -105,9 +95,7 @@ def _positions(positions: ArrayLike, field: str = "positions") -> NDArray[np.flo
 
 
 def _check_k(k: int) -> int:
-    if isinstance(k, bool) or int(k) != k or k < 1:
-        raise InvalidArgumentError("k", k, "must be an integer >= 1")
-    return int(k)
+    return check_int("k", k, minimum=1)
 
 
 def footprint(c: float, z: float, phi: float) -> tuple[float, float]:
@@ -185,7 +173,8 @@ def radius_for_quality(
     z_min, phi = check_geometry(z_min, phi)
     q = np.asarray(q, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
-        low = np.sqrt(np.maximum(1.0 / (q * q) - z_min * z_min, 0.0))
+        inv = 1.0 / q
+        low = np.sqrt(np.maximum((inv - z_min) * (inv + z_min), 0.0))
         high = math.sin(phi) / q
         out = np.where(q >= math.cos(phi) / z_min, low, high)
     out = np.where(q <= 0, np.inf, np.where(q > 1.0 / z_min * (1 + 1e-15), np.nan, out))

@@ -153,6 +153,7 @@ def tracker_row(alpha: float, beta: float, *, k: int = 3, steps: int = 400,
     for c in control_factors:
         cc = offline_convergence(inst, speed=c * inst.max_speed, start=dp_start,
                                  max_steps=dp_max_steps, gap=gap, until="decided")
+        row["control_last"] = {"factor": c, **_conv_summary(cc)}
         if cc.verdict == "keeps":
             row["control_factor"] = c
             cc = offline_convergence(inst, speed=c * inst.max_speed, start=dp_start,
@@ -228,7 +229,12 @@ class TrackerStudy:
             "keeps alpha). Control: the smallest factor c of the robot speed (c beta v) at which "
             "the offline optimum keeps alpha, certified for all t; 'keeps at' is the same for "
             "each greedy tracker (certified), '-' if none up to the largest factor "
-            f"{max(p['control_factors'])}.",
+            f"{max(p['control_factors'])}. At alpha = 1 no control can exist: the optimal "
+            "placement jumps at t = d12/u, where one robot would have to move d12/2 in no "
+            "time. For beta < 1 the moving target runs at u = beta v (matched), so that no "
+            "robot is outrun; that instance is the beta = 1 instance with time stretched by "
+            "1/beta, and its rows repeat the beta = 1 row (a check); the paper's instance for "
+            "beta < 1 is the last table.",
             "",
             "| alpha | beta | u/v | chase min | look-ahead min | offline [lower, upper] "
             "(steps) | construction: no tracker keeps alpha | control c | offline at c "
@@ -239,7 +245,14 @@ class TrackerStudy:
         for r in self.rows:
             o = r["offline"]
             co = r.get("control_offline")
-            ctrl = (f"[{co['lower']:.3f}, {co['upper']:.3f}] ({co['steps']})" if co else "-")
+            last = r.get("control_last")
+            if co:
+                ctrl = f"[{co['lower']:.3f}, {co['upper']:.3f}] ({co['steps']})"
+            elif last:
+                ctrl = (f"none; at c = {last['factor']:g}: [{last['lower']:.3f}, "
+                        f"{last['upper']:.3f}] ({last['steps']}), {last['verdict']}")
+            else:
+                ctrl = "-"
             out.append(
                 f"| {r['alpha']:g} | {r['beta']:g} | {r['target_speed']:g} | "
                 f"{r['chase_min']:.3f} | {r['look-ahead_min']:.3f} | "
@@ -247,7 +260,7 @@ class TrackerStudy:
                 f"{'held' if r['claim_construction'] else 'NOT HELD'} | "
                 f"{r['control_factor'] if r['control_factor'] else '-'} | {ctrl} | "
                 f"{r['chase_keep_factor'] or '-'} | {r['look-ahead_keep_factor'] or '-'} | "
-                f"{'held' if r['claim_control'] else 'not held'} |")
+                f"{'held' if r['claim_control'] else _not_held(r)} |")
         small = [r for r in self.rows if "paper_instance" in r]
         if small:
             out += ["", "beta < 1 on the paper's instance (the moving target at v, faster than "
@@ -267,6 +280,12 @@ class TrackerStudy:
                            f"{pr['escape_bound']:.3f} | [{pr['offline_lower']:.3f}, "
                            f"{pr['offline_upper']:.3f}] | {'yes' if pr['trivial'] else 'no'} |")
         return "\n".join(out) + "\n"
+
+
+def _not_held(row: dict[str, Any]) -> str:
+    if row["alpha"] >= 1:
+        return "not held (impossible at alpha = 1)"
+    return "not held (undecided at this budget)"
 
 
 def tracker_study(alphas: Sequence[float] = QUICK["alphas"],
@@ -349,14 +368,19 @@ def plot_tracker_study(study: TrackerStudy, path: str | Path, *, dpi: float | No
 
     plotting.check_path(path, dpi=dpi)
     betas = sorted({r["beta"] for r in study.rows})
-    with plotting.figure(path, width="page", ncols=len(betas), aspect=0.95, sharey=True,
-                         squeeze=False, dpi=dpi,
+    ncols = min(3, len(betas))
+    nrows = -(-len(betas) // ncols)
+    with plotting.figure(path, width="page", nrows=nrows, ncols=ncols, aspect=0.75,
+                         sharey=True, squeeze=False, dpi=dpi,
                          title=r"Theorem 1: worst $Q/Q^*$ against $\alpha$",
                          caption=r"Below the line $Q/Q^* = \alpha$ a tracker fails. Band: the "
                          "offline optimum's certified [lower, upper] (any algorithm is below "
                          "upper); dashed: the offline optimum with faster robots (control).") \
             as (fig, axes):
-        for ax, b in zip(axes[0], betas):
+        flat = [ax for row in axes for ax in row]
+        for ax in flat[len(betas):]:
+            ax.axis("off")
+        for ax, b in zip(flat, betas):
             rows = sorted((r for r in study.rows if r["beta"] == b), key=lambda r: r["alpha"])
             al = np.array([r["alpha"] for r in rows])
             ax.plot([0, 1], [0, 1], color="grey", ls=":", lw=1.0, label=r"$\alpha$")
@@ -375,8 +399,14 @@ def plot_tracker_study(study: TrackerStudy, path: str | Path, *, dpi: float | No
             ax.set_title(rf"$\beta = {b:g}$")
             ax.set_xlim(0, 1.02)
             ax.set_ylim(0, 1.02)
-            plotting.axis_labels(ax, r"$\alpha$", r"worst $Q/Q^*$" if ax is axes[0][0] else None)
-        plotting.legend(axes[0][-1], outside=True)
+            ax.set_xticks([0, 0.5, 1])
+            first = flat.index(ax) % ncols == 0
+            plotting.axis_labels(ax, r"$\alpha$", r"worst $Q/Q^*$" if first else None)
+        if len(flat) > len(betas):  # a spare panel holds the legend
+            handles, labels = flat[0].get_legend_handles_labels()
+            flat[len(betas)].legend(handles, labels, loc="center")
+        else:
+            plotting.legend(flat[-1], outside=True)
     return Path(path)
 
 

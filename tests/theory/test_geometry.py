@@ -217,7 +217,8 @@ def test_optimal_widths_rejects_bad_shapes():
 def test_radius_for_quality_inverts_radius_quality(D, phi, z_min):
     q = G.radius_quality(D, z_min=z_min, phi=phi)
     back = G.radius_for_quality(q, z_min=z_min, phi=phi)
-    assert back == pytest.approx(D, rel=1e-9, abs=1e-9)
+    # f is flat at D = 0 (f'(0) = 0), so a tiny D is recovered only to about sqrt(eps) z_min
+    assert back == pytest.approx(D, rel=1e-9, abs=1e-7 * z_min)
     # the largest radius: a little more and the quality drops below q
     assert G.radius_quality(back * (1 + 1e-6) + 1e-6, z_min=z_min, phi=phi) < q
 
