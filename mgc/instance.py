@@ -39,7 +39,8 @@ import numpy as np
 from mgc._csr import concat_ranges, row_of_entries
 from mgc.errors import InvalidArgumentError, InvalidInstanceError
 
-__all__ = ["Instance", "MAX_TARGETS", "memory_budget_bytes", "check_fits"]
+__all__ = ["Instance", "MAX_TARGETS", "memory_budget_bytes", "check_fits", "BYTES_PER_QUALITY",
+           "BYTES_PER_CANDIDATE", "BYTES_PER_TARGET", "FILE_AMPLIFICATION", "FILE_ALLOWANCE"]
 
 #: Largest number of targets (target indices are stored as int32).
 MAX_TARGETS = 2**31 - 1
@@ -48,8 +49,35 @@ _INDEX = np.int32
 _OFFSET = np.int64
 
 
+#: Bytes of memory per stored quality, per candidate and per target that loading and solving
+#: an instance take: the CSR arrays (12 B per quality) plus the derived arrays every solver
+#: builds (the by-target copy, the row and robot of each entry: 28 B), the offsets, and the
+#: per-target vectors (coverage, gains, certificate: measured 32 B per target, 3.2 GB of peak
+#: RSS for greedy on an instance of 1e8 targets).
+BYTES_PER_QUALITY = 40
+BYTES_PER_CANDIDATE = 16
+BYTES_PER_TARGET = 32
+
+#: A file may declare an instance needing at most this many times its own size in memory ...
+FILE_AMPLIFICATION = 64
+#: ... or this many bytes, whichever is larger (unless ``MGC_MAX_BYTES`` is set).
+FILE_ALLOWANCE = 256 * 2**20
+
+
+def _available_bytes() -> int | None:
+    try:
+        with open("/proc/meminfo", "rb") as fh:
+            for line in fh:
+                if line.startswith(b"MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
 def memory_budget_bytes() -> int:
-    """Bytes an instance may occupy: ``MGC_MAX_BYTES`` if set, else 3/4 of physical memory.
+    """Bytes an instance may occupy: ``MGC_MAX_BYTES`` if set, else 3/4 of physical memory or
+    the memory available now (Linux ``MemAvailable``), whichever is smaller.
 
     Used to refuse, with a clear error, sizes that could not fit in memory instead of letting
     numpy fail (or the machine swap) half-way through building them.
@@ -61,32 +89,48 @@ def memory_budget_bytes() -> int:
         except ValueError:
             raise InvalidArgumentError("MGC_MAX_BYTES", env, "must be an integer") from None
     try:
-        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") * 3 // 4)
+        budget = int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") * 3 // 4)
     except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
-        return 16 * 2**30
+        budget = 16 * 2**30
+    available = _available_bytes()
+    return min(budget, available) if available else budget
 
 
-def check_fits(n_targets: int, n_candidates: int, nnz: int, *, extra_bytes: int = 0) -> None:
+def check_fits(n_targets: int, n_candidates: int, nnz: int, *, extra_bytes: int = 0,
+               source_bytes: int | None = None) -> None:
     """Refuse, before anything is allocated, an instance that could not fit in memory.
 
     ``extra_bytes`` is working memory the caller needs on top (a generator's temporaries).
-    Raises :class:`InvalidInstanceError` naming the size that is too large.
+    ``source_bytes`` is the size of the file the instance is read from: a file may not
+    declare an instance needing more than ``max(FILE_ALLOWANCE, FILE_AMPLIFICATION x
+    source_bytes)`` (a 120-byte file with ``n_targets: 100000000`` would take GBs), unless
+    ``MGC_MAX_BYTES`` is set. Raises :class:`InvalidInstanceError` naming the size that is too
+    large.
     """
     if n_targets > MAX_TARGETS:
         raise InvalidInstanceError("n_targets", n_targets, f"must be at most {MAX_TARGETS}")
-    # CSR storage (8 + 4 bytes per entry), per-candidate offsets, and the per-target vectors
-    # every solver allocates (a few float64 arrays of length n_targets).
-    need = 12 * nnz + 16 * n_candidates + 32 * n_targets + extra_bytes
+    parts = ((BYTES_PER_TARGET * n_targets, "n_targets", n_targets),
+             (BYTES_PER_QUALITY * nnz, "covers", nnz),
+             (BYTES_PER_CANDIDATE * n_candidates, "trajectories", n_candidates),
+             (extra_bytes, "working memory (bytes)", extra_bytes))
+    need = sum(p[0] for p in parts)
+    biggest = max(parts)
     budget = memory_budget_bytes()
     if need > budget:
-        biggest = max((32 * n_targets, "n_targets", n_targets), (12 * nnz, "covers", nnz),
-                      (16 * n_candidates, "trajectories", n_candidates),
-                      (extra_bytes, "working memory (bytes)", extra_bytes))
         raise InvalidInstanceError(
             biggest[1], biggest[2],
             f"an instance of this size needs about {need / 2**30:.1f} GiB, more than the "
             f"{budget / 2**30:.1f} GiB allowed (set MGC_MAX_BYTES to change the limit)",
         )
+    if source_bytes is not None and not os.environ.get("MGC_MAX_BYTES"):
+        allowance = max(FILE_ALLOWANCE, FILE_AMPLIFICATION * source_bytes)
+        if need > allowance:
+            raise InvalidInstanceError(
+                biggest[1], biggest[2],
+                f"a file of {source_bytes} bytes declares an instance that needs about "
+                f"{need / 2**20:.0f} MiB of memory, more than {FILE_AMPLIFICATION}x its size "
+                "(set MGC_MAX_BYTES to allow it)",
+            )
 
 
 def _frozen(array: np.ndarray) -> np.ndarray:
@@ -112,9 +156,17 @@ def _check_names(field: str, names: Sequence[Any] | None, count: int) -> tuple[s
     if len(names) != count:
         raise InvalidInstanceError(field, names, f"must have {count} entries, has {len(names)}")
     for i, name in enumerate(names):
-        if not isinstance(name, str):
-            raise InvalidInstanceError(f"{field}[{i}]", name, "must be a string")
+        _check_name(f"{field}[{i}]", name)
     return tuple(names)
+
+
+def _check_name(field: str, name: Any) -> str:
+    """A name must be a string that a file can store (no lone surrogates)."""
+    from mgc.files import check_text
+
+    if not isinstance(name, str):
+        raise InvalidInstanceError(field, name, "must be a string")
+    return check_text(field, name, error=InvalidInstanceError)
 
 
 def _canonical_meta(meta: Mapping[str, Any] | None) -> str:
@@ -122,9 +174,12 @@ def _canonical_meta(meta: Mapping[str, Any] | None) -> str:
         meta = {}
     if not isinstance(meta, Mapping):
         raise InvalidInstanceError("meta", meta, "must be a mapping (a JSON object)")
+    from mgc.files import check_depth
+
+    check_depth(dict(meta), "meta", start=1)  # nesting and lone surrogates: it must be savable
     try:
         return json.dumps(dict(meta), sort_keys=True, allow_nan=False, separators=(",", ":"))
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, RecursionError) as exc:
         raise InvalidInstanceError("meta", meta, f"must be JSON-serialisable: {exc}") from None
 
 
@@ -223,8 +278,7 @@ class Instance:
         here) but must be distinct.
         """
         n_targets = _check_count("n_targets", n_targets)
-        if not isinstance(name, str):
-            raise InvalidInstanceError("name", name, "must be a string")
+        _check_name("name", name)
         meta_json = _canonical_meta(meta)
         try:
             offsets = np.asarray(offsets)

@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from mgc.errors import FormatError, InvalidArgumentError, InvalidInstanceError
-from mgc.files import parse_document, read_document, write_text_atomic
+from mgc.files import check_text, parse_document, read_text, write_text_atomic
 from mgc.instance import Instance, check_fits
 
 __all__ = [
@@ -76,19 +76,37 @@ def _check_keys(obj: Any, allowed: set[str], required: set[str], where: str) -> 
         raise _fail(f"{where}.{missing[0]}" if where else missing[0], None, "required key is missing")
 
 
-def _is_number(q: Any) -> bool:
-    return isinstance(q, (int, float)) and not isinstance(q, bool)
-
-
-def from_document(doc: dict, *, source: str | None = None) -> Instance:
-    """Build an :class:`Instance` from a parsed ``mgc-instance`` document (see module doc)."""
+def _is_quality(q: Any) -> bool:
+    """A finite number >= 0 (an integer too large for a float is not finite)."""
+    if isinstance(q, bool) or not isinstance(q, (int, float)):
+        return False
     try:
-        return _from_document(doc)
+        value = float(q)
+    except OverflowError:  # an integer too large for a float (400 digits, say)
+        return False
+    return math.isfinite(value) and value >= 0
+
+
+def _name(field: str, value: Any) -> str:
+    if not isinstance(value, str):
+        raise _fail(field, value, "must be a string")
+    return check_text(field, value)
+
+
+def from_document(doc: dict, *, source: str | None = None,
+                  source_bytes: int | None = None) -> Instance:
+    """Build an :class:`Instance` from a parsed ``mgc-instance`` document (see module doc).
+
+    ``source_bytes`` is the size of the text it was parsed from: the memory check then also
+    refuses a small file that declares a huge instance (:func:`mgc.instance.check_fits`).
+    """
+    try:
+        return _from_document(doc, source_bytes)
     except InvalidInstanceError as exc:
         raise exc.with_source(source) if source else exc
 
 
-def _from_document(doc: dict) -> Instance:
+def _from_document(doc: dict, source_bytes: int | None) -> Instance:
     if not isinstance(doc, dict):
         raise _fail("", doc, "the document must be a JSON object")
     if doc.get("format") != FORMAT:
@@ -105,9 +123,7 @@ def _from_document(doc: dict) -> Instance:
         raise _fail("n_targets", n_targets, "must be an integer")
     if n_targets < 0:
         raise _fail("n_targets", n_targets, "must be >= 0")
-    name = doc.get("name", "")
-    if not isinstance(name, str):
-        raise _fail("name", name, "must be a string")
+    name = _name("name", doc.get("name", ""))
     robots = doc["robots"]
     if not isinstance(robots, list):
         raise _fail("robots", robots, "must be a list")
@@ -122,10 +138,7 @@ def _from_document(doc: dict) -> Instance:
     for j, robot in enumerate(robots):
         where = f"robots[{j}]"
         _check_keys(robot, _ROBOT_KEYS, {"trajectories"}, where)
-        rname = robot.get("name", f"r{j}")
-        if not isinstance(rname, str):
-            raise _fail(f"{where}.name", rname, "must be a string")
-        robot_names.append(rname)
+        robot_names.append(_name(f"{where}.name", robot.get("name", f"r{j}")))
         trajectories = robot["trajectories"]
         if not isinstance(trajectories, list):
             raise _fail(f"{where}.trajectories", trajectories, "must be a list")
@@ -134,10 +147,7 @@ def _from_document(doc: dict) -> Instance:
         for x, traj in enumerate(trajectories):
             tw = f"{where}.trajectories[{x}]"
             _check_keys(traj, _TRAJ_KEYS, {"covers"}, tw)
-            tname = traj.get("name", f"x{x}")
-            if not isinstance(tname, str):
-                raise _fail(f"{tw}.name", tname, "must be a string")
-            traj_names.append(tname)
+            traj_names.append(_name(f"{tw}.name", traj.get("name", f"x{x}")))
             covers = traj["covers"]
             if not isinstance(covers, list):
                 raise _fail(f"{tw}.covers", covers, "must be a list of [target, quality] pairs")
@@ -153,23 +163,22 @@ def _from_document(doc: dict) -> Instance:
                 if t in seen:
                     raise _fail(f"{tw}.covers[{p}][0]", t, "the same target is listed twice in one trajectory")
                 seen.add(t)
-                if not _is_number(q) or not math.isfinite(q) or q < 0:
+                if not _is_quality(q):
                     raise _fail(f"{tw}.covers[{p}][1]", q, "quality must be a finite number >= 0")
                 targets_flat.append(t)
                 qualities_flat.append(q)
             indptr.append(len(targets_flat))
         offsets.append(len(traj_names))
-    check_fits(n_targets, len(traj_names), len(targets_flat))
+    check_fits(n_targets, len(traj_names), len(targets_flat), source_bytes=source_bytes)
     targets = doc.get("targets")
     if targets is not None:
         if not isinstance(targets, list) or len(targets) != n_targets:
             raise _fail("targets", targets, f"must be a list of {n_targets} names")
         for i, t in enumerate(targets):
-            if not isinstance(t, str):
-                raise _fail(f"targets[{i}]", t, "must be a string")
+            _name(f"targets[{i}]", t)
     meta = doc.get("meta", {})
     if not isinstance(meta, dict):
-        raise _fail("meta", meta, "must be a JSON object")
+        raise _fail("meta", meta, "must be a JSON object")  # its nesting is checked by Instance
     return Instance.from_csr(
         np.asarray(indptr, dtype=np.int64), np.asarray(targets_flat, dtype=np.int64),
         np.asarray(qualities_flat, dtype=np.float64), np.asarray(offsets, dtype=np.int64),
@@ -235,8 +244,8 @@ def dumps(instance: Instance) -> str:
 
 def loads(text: str, *, source: str | None = None) -> Instance:
     """Parse ``mgc-instance`` JSON text."""
-    doc, _ = parse_document(text, FORMAT, source=source)
-    return from_document(doc, source=source)
+    doc, _ = parse_document(text, FORMAT, source=source, free_form=())
+    return from_document(doc, source=source, source_bytes=len(text))
 
 
 def load(path: str | os.PathLike[str]) -> Instance:
@@ -244,10 +253,16 @@ def load(path: str | os.PathLike[str]) -> Instance:
 
     Every problem with the file is one :class:`mgc.errors.FormatError` (or
     :class:`~mgc.errors.InvalidInstanceError`) whose message starts with the path and names
-    the field and value; a missing file raises :class:`FileNotFoundError`.
+    the field and value; a path that is not a readable regular file is an
+    :class:`~mgc.errors.InvalidArgumentError`; a missing file raises :class:`FileNotFoundError`.
+    Reading is capped and never blocks (:mod:`mgc.files`), and a file that declares an
+    instance far larger than itself is refused before anything is allocated
+    (:func:`mgc.instance.check_fits`).
     """
-    doc, _ = read_document(path, FORMAT)
-    return from_document(doc, source=str(path))
+    source = os.fspath(path)
+    text = read_text(path)
+    doc, _ = parse_document(text, FORMAT, source=str(source), free_form=())
+    return from_document(doc, source=str(source), source_bytes=len(text))
 
 
 def save(instance: Instance, path: str | os.PathLike[str]) -> None:

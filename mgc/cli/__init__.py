@@ -20,8 +20,16 @@ Exit status: 0 on success; 1 when a command ran and its check failed (``mgc veri
 result that does not verify, ``mgc theorem1`` with user-given distances that break the proof);
 2 for bad input (an invalid file, a bad option, a missing file); 3 for an internal error (a
 bug: please report it); 4 when a solver backend failed on valid input
-(:class:`mgc.errors.SolverError`); 130 when interrupted. Errors print one line on stderr, never a
-traceback (set ``MGC_DEBUG=1`` to see one).
+(:class:`mgc.errors.SolverError`); 130 when interrupted by Ctrl-C (SIGINT), 143 by SIGTERM
+and 129 by SIGHUP (128 + the signal number). Errors print one line on stderr, never a
+traceback (set ``MGC_DEBUG=1`` to see one). ``mgc compare`` and study runs exit 1 when a job
+failed (the table lists it).
+
+Interruption: SIGTERM and SIGHUP are turned into the same unwinding as Ctrl-C, so every
+command stops within a second or two: a running HiGHS solve is told to stop, local worker
+processes are killed (finished results are already in the store), temporary files of writes
+in progress are removed, and one line says what was kept. A second Ctrl-C while stopping
+ends the process at once.
 """
 
 from __future__ import annotations
@@ -30,17 +38,62 @@ import argparse
 import importlib
 import os
 import pkgutil
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 
-__all__ = ["main", "build_parser", "EXIT_OK", "EXIT_CHECK_FAILED", "EXIT_BAD_INPUT",
-           "EXIT_INTERNAL", "EXIT_SOLVER_FAILED"]
+__all__ = ["main", "build_parser", "Terminated", "EXIT_OK", "EXIT_CHECK_FAILED",
+           "EXIT_BAD_INPUT", "EXIT_INTERNAL", "EXIT_SOLVER_FAILED", "EXIT_INTERRUPTED"]
 
 EXIT_OK = 0
 EXIT_CHECK_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERNAL = 3
 EXIT_SOLVER_FAILED = 4
+EXIT_INTERRUPTED = 130
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised like Ctrl-C's KeyboardInterrupt so that everything unwinds
+    the same way; ``signum`` is the signal."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def _on_terminate(signum: int, frame: object) -> None:
+    raise Terminated(signum)
+
+
+def _install_signal_handlers() -> dict[int, object]:
+    """SIGTERM and SIGHUP raise :class:`Terminated` (main thread only); returns the old ones."""
+    old: dict[int, object] = {}
+    if threading.current_thread() is not threading.main_thread():
+        return old
+    for name in ("SIGTERM", "SIGHUP"):
+        sig = getattr(signal, name, None)
+        if sig is not None and signal.getsignal(sig) is not signal.SIG_IGN:
+            old[sig] = signal.signal(sig, _on_terminate)
+    return old
+
+
+def _interrupted(command: str, exc: KeyboardInterrupt) -> int:
+    """Stop quietly: a second signal now ends the process; temporary files are removed."""
+    from mgc.files import remove_temporary_files
+
+    if threading.current_thread() is threading.main_thread():
+        for name in ("SIGINT", "SIGTERM", "SIGHUP"):
+            sig = getattr(signal, name, None)
+            if sig is not None:
+                signal.signal(sig, signal.SIG_DFL)
+    remove_temporary_files()
+    signum = exc.signum if isinstance(exc, Terminated) else signal.SIGINT
+    what = "interrupted" if signum == signal.SIGINT else f"stopped by {signal.Signals(signum).name}"
+    detail = getattr(exc, "saved", None)
+    print(f"mgc {command}: {what}" + (f"; {detail}" if detail else ""), file=sys.stderr)
+    return 128 + int(signum)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -81,11 +134,33 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``mgc`` console script; returns the exit status."""
+    """Entry point of the ``mgc`` console script; returns the exit status.
+
+    Run as the program (``argv`` None), an interrupted command ends the process at once after
+    its one line (``os._exit``), so no thread or library teardown can hold it up.
+    """
+    old = _install_signal_handlers()
+    command = "?"
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        command = args.command
+        code = _run(args)
+    except KeyboardInterrupt as exc:
+        code = _interrupted(command, exc)
+        if argv is None:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)  # type: ignore[arg-type]
+    return code
+
+
+def _run(args: argparse.Namespace) -> int:
     from mgc.errors import MGCError, SolverError
 
-    parser = build_parser()
-    args = parser.parse_args(argv)
     debug = bool(os.environ.get("MGC_DEBUG"))
     try:
         return int(args._run(args) or 0)
@@ -99,26 +174,29 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print(f"mgc {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-        if debug:
-            raise
-        name = exc.filename if exc.filename is not None else ""
-        print(f"mgc {args.command}: error: {name}: {exc.strerror}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print(f"mgc {args.command}: interrupted", file=sys.stderr)
-        return 130
     except BrokenPipeError:
         return EXIT_OK
+    except OSError as exc:
+        if exc.filename is None:  # not about a file the user named: treat as internal below
+            if debug:
+                raise
+            return _internal(args.command, exc)
+        if debug:
+            raise
+        name = exc.filename if exc.filename != "" else "''"
+        print(f"mgc {args.command}: error: {name}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except Exception as exc:  # an internal error: still one line, unless debugging
         if debug:
             raise
-        print(
-            f"mgc {args.command}: internal error: {type(exc).__name__}: {exc} "
-            "(set MGC_DEBUG=1 for a traceback)",
-            file=sys.stderr,
-        )
-        return EXIT_INTERNAL
+        return _internal(args.command, exc)
+
+
+def _internal(command: str, exc: BaseException) -> int:
+    text = " ".join(str(exc).split())
+    print(f"mgc {command}: internal error: {type(exc).__name__}: {text} "
+          "(set MGC_DEBUG=1 for a traceback)", file=sys.stderr)
+    return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover

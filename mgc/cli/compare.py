@@ -63,9 +63,12 @@ def run(args: argparse.Namespace) -> int:
     import json
     import sys
 
+    from mgc.files import check_output_path
     from mgc.studies.comparison import DEFAULT_STORE, compare
     from mgc.studies.store import Store, table_text, write_table
 
+    if args.table is not None:
+        check_output_path(args.table)
     store_path = args.store or DEFAULT_STORE
     store = Store(":memory:" if store_path == "none" else store_path)
     try:

@@ -76,9 +76,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from mgc.files import check_output_path
     from mgc.generators.registry import KINDS, generate
     from mgc.io import save
 
+    check_output_path(args.output)
     spec = KINDS[args.kind]
     params = {p.name: getattr(args, p.name) for p in spec.params if hasattr(args, p.name)}
     if hasattr(args, "name"):

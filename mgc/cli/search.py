@@ -38,6 +38,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def _sizes(text: str) -> list[tuple[int, int, int]]:
     from mgc.errors import InvalidInstanceError
+    from mgc.instance import check_fits
 
     out = []
     for part in text.split(","):
@@ -46,6 +47,7 @@ def _sizes(text: str) -> list[tuple[int, int, int]]:
             k, m, n = (int(b) for b in bits)
         except ValueError:
             raise InvalidInstanceError("--sizes", part, "must be KxMxN, e.g. 2x2x4") from None
+        check_fits(n, k * m, k * m * n)  # a size that cannot be held is refused before any work
         out.append((k, m, n))
     return out
 
@@ -69,6 +71,12 @@ def run(args: argparse.Namespace) -> int:
 
     from mgc.errors import InvalidInstanceError
 
+    from mgc.files import check_output_path
+
+    if args.output is not None:
+        check_output_path(args.output)
+    if args.save is not None and os.path.lexists(args.save) and not os.path.isdir(args.save):
+        raise InvalidInstanceError("--save", args.save, "exists and is not a folder")
     sizes = _sizes(args.sizes)
     objectives = _objectives(args.objective)
     if args.output and len(sizes) * len(objectives) != 1:

@@ -52,15 +52,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from mgc.files import check_output_path
+    from mgc.plotting import check_path
     from mgc.sensing import Camera, Pose, Uncertainty, plot_uncertainty_map, uncertainty_map
 
+    out = args.out if args.out is not None else (None if args.json else "sensing-map.png")
+    if out is not None:  # before the work: the format (extension) and the path
+        check_path(out)
+        check_output_path(out)
     camera = Camera.from_fov(args.resolution[0], args.resolution[1], args.fov, axis=args.fov_axis)
     pose = Pose(0.0, 0.0, args.altitude)
     unc = Uncertainty(pixels=args.pixels, x=args.position, y=args.position, z=args.position,
                       roll=math.radians(args.tilt), pitch=math.radians(args.tilt),
                       yaw=math.radians(args.yaw))
     smap = uncertainty_map(camera, pose, unc, grid=args.grid, statistic=args.statistic)
-    out = args.out if args.out is not None else (None if args.json else "sensing-map.png")
     if out is not None:
         plot_uncertainty_map(smap, out)
     if args.json:

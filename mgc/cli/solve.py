@@ -39,12 +39,15 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import mgc
+    from mgc.files import check_output_path
     from mgc.result import save_result
 
+    if args.output is not None:
+        check_output_path(args.output)  # before the work: '' or a FIFO is refused at once
     instance = mgc.load(args.file)
     result = mgc.solve(instance, method=args.method, time_limit=args.time_limit,
                        **_options(args.option))
-    if args.output:
+    if args.output is not None:
         save_result(result, args.output)
     if args.json:
         doc = result.to_dict(certificate=False)

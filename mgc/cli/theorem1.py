@@ -82,6 +82,10 @@ def run(args: argparse.Namespace) -> int:
     from mgc.errors import InvalidInstanceError
     from mgc.theory.theorem1 import LineInstance, check_parameters, construct, verify
 
+    if args.plot is not None:  # before the work: a FIFO or a missing folder is refused at once
+        from mgc.files import check_output_path
+
+        check_output_path(args.plot)
     phi = parse_angle(args.phi)
     alpha, beta, z_min, phi, v = check_parameters(args.alpha, args.beta, z_min=args.z_min,
                                                   phi=phi, v=args.v)

@@ -19,7 +19,7 @@ import numpy as np
 from mgc.errors import InvalidArgumentError, SolverError
 from mgc.solvers.formulation import Formulation
 
-__all__ = ["load_highspy", "check_options", "BackendAnswer", "solve_highs", "LIMITS", "DEFAULT_MIP_OPTIONS"]
+__all__ = ["load_highspy", "check_options", "run_interruptible", "BackendAnswer", "solve_highs", "LIMITS", "DEFAULT_MIP_OPTIONS"]
 
 #: HiGHS model status name -> the limit it means (None: finished).
 LIMITS: dict[str, str | None] = {
@@ -89,6 +89,49 @@ def load_highspy():
             os.close(devnull)
         _BANNER_SILENCED = True
     return highspy
+
+
+def run_interruptible(h: Any) -> Any:
+    """``h.run()``, stoppable: on the main thread the solve runs on a helper thread while the
+    main thread waits, so Ctrl-C, SIGTERM or a job's hard time limit (SIGALRM) raise at once;
+    HiGHS is then told to stop through its interrupt callbacks (it stops within milliseconds)
+    and the exception propagates. Elsewhere (Dask worker threads) it is plain ``h.run()``."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return h.run()
+    stop = threading.Event()
+
+    def check(event: Any) -> None:
+        if stop.is_set():
+            event.interrupt()
+
+    h.cbSimplexInterrupt += check
+    h.cbIpmInterrupt += check
+    h.cbMipInterrupt += check
+    out: dict[str, Any] = {}
+    finished = threading.Event()  # (not Thread.join: an interrupted join can return early)
+
+    def solve() -> None:
+        try:
+            out["status"] = h.run()
+            h.resetThreadScheduler(False)  # this thread's HiGHS scheduler ends with it
+        except BaseException as exc:  # noqa: BLE001 - handed to the waiting thread
+            out["error"] = exc
+        finally:
+            finished.set()
+
+    threading.Thread(target=solve, name="mgc-highs", daemon=True).start()
+    try:
+        while not finished.wait(0.1):
+            pass
+    except BaseException:
+        stop.set()
+        finished.wait(10.0)  # HiGHS stops within milliseconds once told
+        raise
+    if "error" in out:
+        raise out["error"]
+    return out["status"]
 
 
 def check_options(options: dict[str, Any] | None, *, field: str = "options") -> None:
@@ -161,7 +204,7 @@ def solve_highs(
         h.setSolution(sol)
     build = time.perf_counter() - t0
     t1 = time.perf_counter()
-    run = h.run()
+    run = run_interruptible(h)
     solve = time.perf_counter() - t1
     if run == highspy.HighsStatus.kError and h.getModelStatus() not in (
         highspy.HighsModelStatus.kTimeLimit, highspy.HighsModelStatus.kInterrupt,
