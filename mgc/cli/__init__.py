@@ -173,7 +173,7 @@ def _run(args: argparse.Namespace) -> int:
         if debug:
             raise
         print(f"mgc {args.command}: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return int(getattr(exc, "exit_status", EXIT_BAD_INPUT))
     except BrokenPipeError:
         return EXIT_OK
     except OSError as exc:

@@ -1,4 +1,10 @@
-"""``mgc compare FILES... --methods greedy,lazy-greedy,ilp,lp [--json | --csv]``."""
+"""``mgc compare FILES... --methods greedy,lazy-greedy,ilp,lp [--json | --csv]``.
+
+Exit status: 0 when every job ended ok; 1 when a job failed (an error row, or a job the
+cluster failed under, retried and reported: the table lists them) or the Dask scheduler was
+lost (one line says what the store kept); 2 for bad input; 130/143 when interrupted (one line
+says how many jobs are in the store).
+"""
 
 from __future__ import annotations
 
@@ -26,8 +32,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                              "jobs already in it are not run again")
     parser.add_argument("--retry-errors", action="store_true", help="rerun jobs stored as errors")
     parser.add_argument("--solutions", metavar="solutions.json",
-                        help="solutions file with best known values (default: the nearest "
-                             "solutions.json above each file)")
+                        help="solutions file with best known values, matched by content hash "
+                             "(default: the instance library's instances/solutions.json)")
     out = parser.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print one JSON object")
     out.add_argument("--csv", action="store_true", help="print CSV")
@@ -81,13 +87,14 @@ def run(args: argparse.Namespace) -> int:
         store.close()
     if args.table:
         write_table(report.rows, args.table)
-    for problem in report.inconsistencies:
+    for problem in report.rechecked + report.inconsistencies:
         print(f"mgc compare: warning: {problem}", file=sys.stderr)
     if args.json:
         print(json.dumps({"rows": report.rows, "computed": report.computed,
                           "from_store": report.from_store, "errors": report.errors,
-                          "seconds": report.seconds,
-                          "inconsistencies": report.inconsistencies}, allow_nan=False))
+                          "failed": report.failed, "seconds": report.seconds,
+                          "inconsistencies": report.inconsistencies,
+                          "rechecked": report.rechecked}, allow_nan=False))
     elif args.csv:
         sys.stdout.write(table_text(report.rows))
     else:
@@ -104,6 +111,7 @@ def run(args: argparse.Namespace) -> int:
         for r in report.rows:
             if r["error"]:
                 print(f"error: {r['instance']} {r['method']}: {r['error']}")
+        failed = f" ({report.failed} not stored: the cluster failed under them)" if report.failed else ""
         print(f"{len(report.rows)} jobs: {report.computed} computed, {report.from_store} from the "
-              f"store, {report.errors} errors, {report.seconds:.2f} s")
-    return 0
+              f"store, {report.errors} errors{failed}, {report.seconds:.2f} s")
+    return 1 if report.errors else 0

@@ -1,14 +1,30 @@
 """Imported once by the local forkserver, so each forked worker process starts warm.
 
+First it makes the forkserver ignore Ctrl-C and die with the study's process
+(:func:`mgc.studies.executors.die_with_parent`), so no forkserver outlives a killed study.
+
 It loads the solver registry and runs the common methods once on a tiny instance (importing
 their backends and compiling anything compiled on first use), so a job's reported time is not
 import or compile time. A method that fails here only stays cold.
 """
 
-import highspy  # noqa: F401 - import only: no Highs object, no threads yet
-import mgc.studies.jobs  # noqa: F401
-import mgc.studies.tasks  # noqa: F401
-from mgc.solvers import methods as _methods
+import os
+import signal
+import sys
+
+signal.signal(signal.SIGINT, signal.SIG_IGN)  # the study's process decides when we stop
+
+from mgc.studies.executors import PARENT_ENV, die_with_parent  # noqa: E402
+
+# No watchdog thread on Linux (PR_SET_PDEATHSIG suffices): the forkserver forks the workers,
+# and a process that forks should have one thread.
+die_with_parent(int(os.environ[PARENT_ENV]) if os.environ.get(PARENT_ENV, "").isdigit() else None,
+                watchdog=not sys.platform.startswith("linux"))
+
+import highspy  # noqa: E402, F401 - import only: no Highs object, no threads yet
+import mgc.studies.jobs  # noqa: E402, F401
+import mgc.studies.tasks  # noqa: E402, F401
+from mgc.solvers import methods as _methods  # noqa: E402
 
 #: Only methods that start no threads: a process forked after HiGHS has started its thread
 #: pool hangs, so the HiGHS methods are imported here but first run in the worker.

@@ -8,16 +8,18 @@ the objective, the bound, and the ratios to the **best known value** of that ins
   :func:`mgc.evaluate`, so each is a true lower bound on the optimum), or
 * the value in the instance library's solutions file when it is larger or proven optimal.
 
-The solutions file is the nearest ``solutions.json`` in the instance file's folder or any
-folder above it (or the file given as ``solutions=``): the instance library's
-``instances/solutions.json`` (format ``mgc-solutions``) for files under ``instances/``. An
-instance is looked up there first by its content hash (:attr:`mgc.Instance.content_hash`),
-then by its path relative to the solutions file's folder (the entries' ``"file"``), then by
-its file name. In an entry, ``"optimum": {"value", "tag", "bound"}`` gives the value, tagged
-``"opt"`` (proven optimal) or ``"best"`` (best known, with the best proven ``bound``). Simpler
-files are read too: an entry may hold ``"value"``/``"objective"``/``"opt"`` and
+Known values come only from the solutions file named with ``solutions=`` (``mgc compare
+--solutions FILE``) or, without one, from the instance library of this mgc checkout
+(:data:`LIBRARY_SOLUTIONS`, ``instances/solutions.json`` beside the package, format
+``mgc-solutions``), and an instance is matched **only by its content hash**
+(:attr:`mgc.Instance.content_hash`): never by its file name or path, and never from a
+``solutions.json`` that happens to lie in some folder above the instance (a planted file
+cannot rate a result). In an entry, ``"optimum": {"value", "tag", "bound"}`` gives the value,
+tagged ``"opt"`` (proven optimal) or ``"best"`` (best known, with the best proven ``bound``).
+Simpler files are read too: an entry may hold ``"value"``/``"objective"``/``"opt"`` and
 ``"status"``/``"tag"`` (``"optimal"``, ``"best_known"``) itself, and ``"instances"`` (or
-``"solutions"``) may be a list of entries or an object mapping file names to entries.
+``"solutions"``) may be a list of entries or an object mapping names to entries; an entry
+without ``"content_hash"`` is ignored.
 
 ``ratio = objective / best`` (<= 1, 1 for the best method) and ``bound_ratio = bound / best``
 (>= 1 for a valid bound); both are None when undefined (best 0 counts a 0 as ratio 1). A row
@@ -45,26 +47,21 @@ DEFAULT_STORE = os.path.join(".mgc", "studies.sqlite")
 #: Relative slack for the consistency checks (objective <= bound).
 CONSISTENCY_RTOL = 1e-7
 
+#: The instance library's solutions file of this checkout (used when none is named).
+LIBRARY_SOLUTIONS = Path(__file__).resolve().parents[2] / "instances" / "solutions.json"
+
 
 @dataclass
 class Solutions:
-    """Values from one solutions file: lookups by content hash and by file name."""
+    """Values from one solutions file, looked up by content hash only."""
 
     path: Path | None = None
     by_hash: dict[str, dict[str, Any]] = field(default_factory=dict)
-    by_file: dict[str, dict[str, Any]] = field(default_factory=dict)
 
-    def lookup(self, instance_path: Path, content_hash: str) -> dict[str, Any] | None:
-        if content_hash in self.by_hash:
-            return self.by_hash[content_hash]
-        if self.path is not None:
-            try:
-                rel = instance_path.resolve().relative_to(self.path.parent.resolve()).as_posix()
-            except ValueError:
-                rel = None
-            if rel is not None and rel in self.by_file:
-                return self.by_file[rel]
-        return self.by_file.get(instance_path.name)
+    def lookup(self, instance_path: Path | None, content_hash: str) -> dict[str, Any] | None:
+        """The entry of the instance with ``content_hash`` (``instance_path`` is not used:
+        a file's name proves nothing about its content)."""
+        return self.by_hash.get(content_hash)
 
 
 _TAGS = {"opt": "optimal", "optimal": "optimal", "best": "best_known", "best_known": "best_known",
@@ -94,11 +91,14 @@ def _entry(raw: Any, where: str, path: Path) -> dict[str, Any] | None:
 
 def load_solutions(path: str | os.PathLike[str]) -> Solutions:
     """Read a solutions file (format in the module docstring)."""
+    from mgc.files import check_depth, read_text
+
     path = Path(path)
     try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        doc = json.loads(read_text(path))
+    except (json.JSONDecodeError, RecursionError, ValueError) as exc:
         raise FormatError("", str(path), f"not a JSON solutions file: {exc}", source=str(path)) from None
+    check_depth(doc, source=str(path))
     if not isinstance(doc, Mapping):
         raise FormatError("", str(path), "a solutions file holds a JSON object", source=str(path))
     items = doc.get("instances", doc.get("solutions"))
@@ -118,24 +118,11 @@ def load_solutions(path: str | os.PathLike[str]) -> Solutions:
             continue
         if entry["content_hash"]:
             out.by_hash[str(entry["content_hash"])] = entry
-        for key in {name, entry["file"]} - {None}:
-            out.by_file[str(key)] = entry
-            out.by_file.setdefault(Path(str(key)).name, entry)
     return out
 
 
-def _find_solutions(instance_path: Path, cache: dict[Path, Solutions | None]) -> Solutions | None:
-    folder = instance_path.resolve().parent
-    for candidate in (folder, *folder.parents):
-        if candidate in cache:
-            found = cache[candidate]
-        else:
-            file = candidate / "solutions.json"
-            found = load_solutions(file) if file.is_file() else None
-            cache[candidate] = found
-        if found is not None:
-            return found
-    return None
+def _default_solutions() -> Solutions | None:
+    return load_solutions(LIBRARY_SOLUTIONS) if LIBRARY_SOLUTIONS.is_file() else None
 
 
 @dataclass
@@ -148,6 +135,8 @@ class CompareReport:
     errors: int
     seconds: float
     inconsistencies: list[str]
+    failed: int = 0
+    rechecked: list[str] = field(default_factory=list)
 
 
 def _parse_methods(methods: Sequence[str] | str) -> list[str]:
@@ -198,12 +187,12 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
     if not files:
         raise InvalidArgumentError("files", [], "name at least one instance file")
     options = _check_options(options, methods)
-    fixed = load_solutions(solutions) if solutions is not None else None
-    cache: dict[Path, Solutions | None] = {}
+    sols = load_solutions(solutions) if solutions is not None else _default_solutions()
     instances = []
     jobs = []
-    # A method's version is part of the job's key: a method whose answers change (a plugin's
-    # new release, say) bumps it, and its stored results are computed again.
+    # A method's version is part of the job's key (and the code fingerprint of its module,
+    # Job.code): a method whose answers change gets new keys; its stored results are computed
+    # again.
     versions = {m: f"{mgc.__version__}+{m}.{method_info(m).version}" for m in methods}
     for f in files:
         path = Path(f)
@@ -220,7 +209,6 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
     per_instance = len(methods)
     for idx, (path, inst) in enumerate(instances):
         outs = report.outcomes[idx * per_instance:(idx + 1) * per_instance]
-        sols = fixed if fixed is not None else _find_solutions(path, cache)
         known = sols.lookup(path, inst.content_hash) if sols is not None else None
         objectives = [o.record["objective"] for o in outs
                       if o.ok and o.record.get("objective") is not None]
@@ -255,7 +243,8 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
                 "seconds": rec.get("seconds"), "cached": o.cached, "error": o.error,
             })
     return CompareReport(rows=rows, computed=report.computed, from_store=report.from_store,
-                         errors=report.errors, seconds=report.seconds, inconsistencies=problems)
+                         errors=report.errors, seconds=report.seconds, inconsistencies=problems,
+                         failed=report.failed, rechecked=report.problems)
 
 
 def _ratio(value: float | None, best: float | None) -> float | None:

@@ -14,8 +14,13 @@ raised.
 
 Every job has a :attr:`Job.key`: the SHA-256 of the task, the input's key (an instance's
 :attr:`~mgc.Instance.content_hash`, or the SHA-256 of the canonical JSON of the parameters),
-the options, the time limit and the mgc version. Two jobs with the same key compute the same
-thing, so the result store (:mod:`mgc.studies.store`) answers a repeated job from disk.
+the options, the time limit, the version label and the **code fingerprint**
+(:attr:`Job.code`): a hash of the source of the task's module and of every module of its
+package it imports (:func:`mgc.studies.fingerprint.code_fingerprint`), plus the modules the
+task names for these options (a task function's ``code_modules(options)`` attribute: the solve
+task names the method's module, so a changed solver gives a new key). Two jobs with the same
+key compute the same thing with the same code, so the result store
+(:mod:`mgc.studies.store`) answers a repeated job from disk and never with a stale result.
 
 :func:`execute` runs one job where it is sent (a local worker process, a Dask worker, or
 in-process) and never raises for a failing task: an exception becomes an outcome with
@@ -41,7 +46,7 @@ from mgc.errors import InvalidArgumentError
 from mgc.validation import check_time_limit
 
 __all__ = ["Job", "TASKS", "resolve_task", "execute", "canonical_json", "input_key",
-           "HARD_LIMIT_FACTOR", "HARD_LIMIT_GRACE", "JobTimeout"]
+           "code_of", "HARD_LIMIT_FACTOR", "HARD_LIMIT_GRACE", "JobTimeout"]
 
 #: Registered task names and the functions they stand for.
 TASKS: dict[str, str] = {
@@ -99,7 +104,8 @@ class Job:
     """One unit of a study. See the module docstring.
 
     ``labels`` are extra columns for the tidy tables (a file name, a sweep coordinate) and are
-    *not* part of the key. ``version`` defaults to ``mgc.__version__``.
+    *not* part of the key. ``version`` (a label, e.g. a method's or a simulator's version)
+    defaults to ``mgc.__version__``; ``code`` defaults to :func:`code_of` the task and options.
     """
 
     task: str
@@ -108,6 +114,7 @@ class Job:
     time_limit: float | None = None
     labels: Mapping[str, Any] = field(default_factory=dict)
     version: str = ""
+    code: str = ""
 
     def __post_init__(self) -> None:
         if not isinstance(self.task, str) or not self.task:
@@ -122,11 +129,13 @@ class Job:
             from mgc import __version__
 
             object.__setattr__(self, "version", __version__)
+        if not self.code:
+            object.__setattr__(self, "code", code_of(self.task, self.options))
         object.__setattr__(self, "input_key", input_key(self.input))
         object.__setattr__(self, "options_json", canonical_json(self.options))
         object.__setattr__(self, "key", _sha(canonical_json({
             "task": self.task, "input": self.input_key, "options": self.options,
-            "time_limit": self.time_limit, "version": self.version,
+            "time_limit": self.time_limit, "version": self.version, "code": self.code,
         })))
 
     #: Set in ``__post_init__`` (declared here for readers and type checkers).
@@ -162,6 +171,28 @@ def resolve_task(task: str) -> Callable[..., Any]:
     if not callable(obj):
         raise InvalidArgumentError("task", task, "is not callable")
     return obj
+
+
+def code_of(task: str, options: Mapping[str, Any]) -> str:
+    """The code fingerprint of ``task`` run with ``options`` (see the module docstring).
+
+    A task that cannot be imported here (it may exist only on the workers) gets ``"unknown"``:
+    its results are still keyed by the version label.
+    """
+    from mgc.studies.fingerprint import code_fingerprint
+
+    try:
+        fn = resolve_task(task)
+    except InvalidArgumentError:
+        return "unknown"
+    modules = {getattr(fn, "__module__", None) or task.partition(":")[0]}
+    extra = getattr(fn, "code_modules", None)
+    if callable(extra):
+        try:
+            modules.update(extra(dict(options)))
+        except Exception:  # noqa: BLE001 - bad options fail when the job runs, as an error row
+            pass
+    return code_fingerprint(m for m in modules if m)
 
 
 def _takes_time_limit(fn: Callable[..., Any]) -> bool:

@@ -15,10 +15,22 @@ The contract:
 * every finished job is committed to the store at once, by this (the only writing) process;
 * a job already in the store (same :attr:`~mgc.studies.Job.key`) is answered from it and not
   run again, so a run killed at any moment resumes where it stopped (error rows too, unless
-  ``retry_errors``);
+  ``retry_errors``) -- but a stored row is **checked first** when its task has a ``check``
+  (the solve task's recomputes the objective and re-derives the bound from the stored
+  certificate, :func:`mgc.studies.tasks.check_solve`): a row that fails is listed in
+  :attr:`RunReport.problems` and computed again;
 * a job that raises is an error row with the message and the run goes on; a local worker
   process that dies is replaced, and the jobs it may have held are run again one at a time,
   so only the job that kills its worker is recorded as an error;
+* failures of the *cluster*, not of the job (a Dask worker killed under it, ``KilledWorker``,
+  a cancelled future, a lost connection) are **never stored**: the job is tried again, up to
+  ``max_attempts`` times in all, then reported in :attr:`RunReport.failed` (a later run tries
+  it again); a scheduler gone for a few seconds ends the run with
+  :class:`~mgc.studies.executors.ClusterLost`;
+* concurrent runs on one store share the work: a run claims each job before computing it
+  (:meth:`~mgc.studies.Store.claim`) and waits for the rows of jobs another live run holds;
+* Ctrl-C or SIGTERM stops the run at once (local workers are killed); the KeyboardInterrupt
+  that propagates carries ``saved``, one line saying what the store kept;
 * at most about ``2 * slots`` jobs are in flight, so memory stays flat on long runs.
 """
 
@@ -34,16 +46,29 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any
 
-from mgc.studies.executors import open_executor
-from mgc.studies.jobs import Job, execute
+from mgc.studies.executors import ClusterLost, open_executor
+from mgc.studies.jobs import Job, execute, resolve_task
 from mgc.studies.store import Store
 
-__all__ = ["run_jobs", "RunReport", "JobOutcome", "tqdm_progress"]
+__all__ = ["run_jobs", "RunReport", "JobOutcome", "tqdm_progress", "MAX_ATTEMPTS",
+           "HEARTBEAT_SECONDS"]
+
+#: Attempts of a job whose cluster failed under it (KilledWorker, cancelled) before giving up.
+MAX_ATTEMPTS = 3
+
+#: How often a run refreshes its claims (and looks at jobs other runs hold).
+HEARTBEAT_SECONDS = 5.0
+
+#: Exception type names that mean the cluster failed, not the job.
+_TRANSIENT = {"KilledWorker", "CancelledError", "FutureCancelledError", "CommClosedError",
+              "StreamClosedError", "TimeoutError", "ConnectionError", "ConnectionResetError",
+              "ConnectionRefusedError", "BrokenPipeError"}
 
 
 @dataclass(frozen=True)
 class JobOutcome:
-    """A job and its stored row; ``cached`` when the row was already in the store."""
+    """A job and its row; ``cached`` when the row was already in the store. A job whose
+    cluster failed under it has a row that is *not* in the store (``row["stored"]`` False)."""
 
     job: Job
     row: dict[str, Any]
@@ -64,14 +89,21 @@ class JobOutcome:
 
 @dataclass
 class RunReport:
-    """What :func:`run_jobs` did: outcomes in job order and counts."""
+    """What :func:`run_jobs` did: outcomes in job order and counts.
+
+    ``errors`` counts the jobs that did not end ``ok`` (error rows and ``failed`` ones);
+    ``failed`` those the cluster failed under (not stored, tried again by the next run);
+    ``problems`` the stored rows that failed their check and were computed again.
+    """
 
     run_id: str
     outcomes: list[JobOutcome] = field(default_factory=list)
     computed: int = 0
     from_store: int = 0
     errors: int = 0
+    failed: int = 0
     seconds: float = 0.0
+    problems: list[str] = field(default_factory=list)
 
 
 def tqdm_progress(total: int, desc: str = "jobs") -> Callable[[JobOutcome | None], None]:
@@ -92,11 +124,32 @@ def tqdm_progress(total: int, desc: str = "jobs") -> Callable[[JobOutcome | None
     return update
 
 
+def _check_row(job: Job, row: dict[str, Any]) -> str | None:
+    """Why a stored ok row of ``job`` does not hold (None: it holds or cannot be checked)."""
+    if row["status"] != "ok" or row["record"] is None:
+        return None
+    try:
+        check = getattr(resolve_task(job.task), "check", None)
+    except Exception:  # noqa: BLE001 - a task that cannot be imported here is not checked
+        return None
+    if not callable(check):
+        return None
+    try:
+        return check(job.input, row["record"], row.get("certificate"))
+    except Exception as exc:  # noqa: BLE001 - a record the check cannot read is not trusted
+        return f"the stored record cannot be checked: {type(exc).__name__}: {exc}"
+
+
+def _label(job: Job) -> str:
+    name = job.labels.get("file") or job.labels.get("instance") or job.input_key[:20]
+    return f"{name} {job.method or job.task}"
+
+
 def run_jobs(jobs: Iterable[Job], *, store: Store, workers: int | None = None,
              scheduler: str | None = None, scheduler_file: str | None = None,
              retry_errors: bool = False,
              progress: Callable[[JobOutcome | None], None] | bool | None = None,
-             run_id: str | None = None) -> RunReport:
+             run_id: str | None = None, max_attempts: int = MAX_ATTEMPTS) -> RunReport:
     """Run ``jobs``, answering those already in ``store`` from it; see the module docstring.
 
     Parameters
@@ -114,6 +167,8 @@ def run_jobs(jobs: Iterable[Job], *, store: Store, workers: int | None = None,
     progress : callable, True or None
         Called with each finished (or stored) job's :class:`JobOutcome`, then with None;
         True draws a tqdm bar on stderr.
+    max_attempts : int
+        Tries of a job whose cluster fails under it before it is reported as failed.
     """
     t0 = time.perf_counter()
     jobs = list(jobs)
@@ -122,8 +177,17 @@ def run_jobs(jobs: Iterable[Job], *, store: Store, workers: int | None = None,
     for job in jobs:
         unique.setdefault(job.key, job)
     rows = store.get_many(unique)
-    if retry_errors:
-        rows = {k: r for k, r in rows.items() if r["status"] == "ok"}
+    replace: set[str] = set()
+    for key, row in list(rows.items()):
+        problem = _check_row(unique[key], row)
+        if problem is not None:
+            report.problems.append(f"{_label(unique[key])}: stored result rejected ({problem}); "
+                                   "computing it again")
+            del rows[key]
+            replace.add(key)
+        elif retry_errors and row["status"] != "ok":
+            del rows[key]
+            replace.add(key)
     todo = [job for key, job in unique.items() if key not in rows]
     cached_keys = set(rows)
     if progress is True:
@@ -132,67 +196,175 @@ def run_jobs(jobs: Iterable[Job], *, store: Store, workers: int | None = None,
     if callback:
         for key in cached_keys:
             callback(JobOutcome(unique[key], rows[key], True))
+    state = _Run(store, report.run_id, replace, callback, max_attempts)
     try:
         if todo:
-            rows.update(_compute(todo, store, report.run_id, workers, scheduler,
-                                 scheduler_file, retry_errors, callback))
+            state.compute(todo, workers, scheduler, scheduler_file)
+    except KeyboardInterrupt as exc:
+        exc.saved = _saved(store, len(state.rows), len(cached_keys), len(unique))  # type: ignore[attr-defined]
+        raise
+    except ClusterLost as exc:
+        raise ClusterLost(f"{exc}; {_saved(store, len(state.rows), len(cached_keys), len(unique))}") from None
     finally:
+        if todo and not store.readonly:
+            try:
+                store.release(report.run_id)
+            except Exception:  # noqa: BLE001 - the store may be gone (interrupted mid-write)
+                pass
         if callback:
             callback(None)
+    rows.update(state.rows)
+    cached_keys |= state.answered_by_others
     for job in jobs:
         report.outcomes.append(JobOutcome(job, rows[job.key], job.key in cached_keys))
     report.from_store = len(cached_keys)
     report.computed = len(unique) - len(cached_keys)
+    report.failed = sum(1 for k in unique if not rows[k].get("stored", True))
     report.errors = sum(1 for k in unique if rows[k]["status"] != "ok")
     report.seconds = time.perf_counter() - t0
     return report
 
 
-def _compute(todo: Sequence[Job], store: Store, run_id: str, workers: int | None,
-             scheduler: str | None, scheduler_file: str | None, replace: bool,
-             callback: Callable[[JobOutcome | None], None] | None) -> dict[str, dict[str, Any]]:
-    rows: dict[str, dict[str, Any]] = {}
-    if workers is None and scheduler is None and scheduler_file is None:
-        from mgc.studies.executors import default_workers
+def _saved(store: Store, done: int, before: int, total: int) -> str:
+    if store.path == ":memory:":
+        return f"{done} of {total} jobs had finished; nothing was kept (the store is in memory)"
+    return (f"{done} jobs finished in this run and {before} from before are in the store "
+            f"{store.path} ({done + before} of {total}); run the same command again to resume")
 
-        workers = min(default_workers(), len(todo))
-    queue: deque[Job] = deque(todo)
-    suspects: deque[Job] = deque()  # jobs in flight when a worker died: rerun one at a time
 
-    def finish(job: Job, outcome: dict[str, Any]) -> None:
-        rows[job.key] = store.put(job, outcome, run_id=run_id, replace=replace)
-        if callback:
-            callback(JobOutcome(job, rows[job.key], False))
+def _transient(exc: BaseException) -> bool:
+    return any(t.__name__ in _TRANSIENT for t in type(exc).__mro__)
 
-    while queue or suspects:
-        broken = False
-        with open_executor(workers=workers, scheduler=scheduler,
-                           scheduler_file=scheduler_file) as (executor, slots):
-            pending: dict[Any, Job] = {}
-            while (queue or suspects or pending) and not broken:
-                window = 1 if suspects else 2 * slots
-                while len(pending) < window and (suspects or (queue and not suspects)):
-                    job = suspects.popleft() if suspects else queue.popleft()
-                    pending[executor.submit(execute, job)] = job
-                done, _ = wait(list(pending), timeout=1.0, return_when=FIRST_COMPLETED)
-                for future in done:
-                    job = pending.pop(future)
-                    try:
-                        outcome = future.result()
-                    except BrokenProcessPool:
-                        if window == 1:  # it ran alone: this job killed its worker
-                            finish(job, _failure(job, "the worker process died while running this job"))
-                        else:
-                            suspects.append(job)
-                        broken = True
-                    except Exception as exc:  # e.g. unpicklable input, Dask KilledWorker
-                        finish(job, _failure(job, f"{type(exc).__name__}: {exc}"))
-                    else:
-                        finish(job, outcome)
-            if broken:  # the pool is unusable: everything still in flight is suspect
-                suspects.extend(pending.values())
-                pending.clear()
-    return rows
+
+class _Run:
+    """The state of one run's computing phase (see :func:`run_jobs`)."""
+
+    def __init__(self, store: Store, run_id: str, replace: set[str],
+                 callback: Callable[[JobOutcome | None], None] | None, max_attempts: int) -> None:
+        self.store = store
+        self.run_id = run_id
+        self.replace = replace
+        self.callback = callback
+        self.max_attempts = max(1, int(max_attempts))
+        self.rows: dict[str, dict[str, Any]] = {}
+        self.answered_by_others: set[str] = set()
+        self.attempts: dict[str, int] = {}
+        self.waiting: dict[str, Job] = {}  # claimed by another live run
+        self.last_beat = time.monotonic()
+
+    def finish(self, job: Job, outcome: dict[str, Any]) -> None:
+        row = self.store.put(job, outcome, run_id=self.run_id, replace=job.key in self.replace)
+        self.rows[job.key] = row
+        if self.callback:
+            self.callback(JobOutcome(job, row, False))
+
+    def give_up(self, job: Job, message: str) -> None:
+        """Report ``job`` as failed without storing anything (the cluster failed under it)."""
+        row = {"key": job.key, "status": "error", "record": None, "certificate": None,
+               "error": message, "stored": False, "worker": None, "seconds": None,
+               "run_id": self.run_id, "method": job.method, "labels": dict(job.labels)}
+        self.rows[job.key] = row
+        if self.callback:
+            self.callback(JobOutcome(job, row, False))
+
+    def claim(self, job: Job) -> bool:
+        """Whether this run may compute ``job`` now (False: another run has it or did it)."""
+        if self.store.claim(job.key, self.run_id, replace=job.key in self.replace):
+            return True
+        row = None if job.key in self.replace else self.store.get(job.key)
+        if row is not None:
+            self.rows[job.key] = row
+            self.answered_by_others.add(job.key)
+            if self.callback:
+                self.callback(JobOutcome(job, row, True))
+        else:
+            self.waiting[job.key] = job
+        return False
+
+    def beat(self, queue: deque[Job]) -> None:
+        """Refresh our claims; collect the rows other runs finished; take over stale claims."""
+        if time.monotonic() - self.last_beat < HEARTBEAT_SECONDS and not (self.waiting and not queue):
+            return
+        self.last_beat = time.monotonic()
+        self.store.heartbeat(self.run_id)
+        if not self.waiting:
+            return
+        found = self.store.get_many(self.waiting)
+        for key, row in found.items():
+            if key in self.replace and row["run_id"] != self.run_id:
+                continue
+            job = self.waiting.pop(key)
+            self.rows[key] = row
+            self.answered_by_others.add(key)
+            if self.callback:
+                self.callback(JobOutcome(job, row, True))
+        held = self.store.claimed_by_others(self.waiting, self.run_id)
+        for key in [k for k in self.waiting if k not in held]:
+            queue.append(self.waiting.pop(key))  # its owner is gone: ours now
+
+    def compute(self, todo: Sequence[Job], workers: int | None, scheduler: str | None,
+                scheduler_file: str | None) -> None:
+        if workers is None and scheduler is None and scheduler_file is None:
+            from mgc.studies.executors import default_workers
+
+            workers = min(default_workers(), len(todo))
+        queue: deque[Job] = deque(todo)
+        suspects: deque[Job] = deque()  # jobs in flight when a worker died: rerun one at a time
+        while queue or suspects or self.waiting:
+            broken = False
+            with open_executor(workers=workers, scheduler=scheduler,
+                               scheduler_file=scheduler_file) as (executor, slots):
+                check = getattr(executor, "check", None)
+                pending: dict[Any, Job] = {}
+                while (queue or suspects or pending or self.waiting) and not broken:
+                    window = 1 if suspects else 2 * slots
+                    while len(pending) < window and (suspects or (queue and not suspects)):
+                        job = suspects.popleft() if suspects else queue.popleft()
+                        if job.key in self.rows or not self.claim(job):
+                            continue
+                        self.attempts[job.key] = self.attempts.get(job.key, 0) + 1
+                        pending[executor.submit(execute, job)] = job
+                    if not pending:
+                        if self.waiting and not queue and not suspects:
+                            time.sleep(0.5)  # another run holds the rest: wait for its rows
+                        self.beat(queue)
+                        continue
+                    done, _ = wait(list(pending), timeout=1.0, return_when=FIRST_COMPLETED)
+                    for future in done:
+                        job = pending.pop(future)
+                        broken |= self._collect(job, future, window, queue, suspects)
+                    if callable(check):
+                        check()
+                    self.beat(queue)
+                if broken:  # the pool is unusable: everything still in flight is suspect
+                    suspects.extend(pending.values())
+                    pending.clear()
+
+    def _collect(self, job: Job, future: Any, window: int, queue: deque[Job],
+                 suspects: deque[Job]) -> bool:
+        """Store (or retry) the outcome of ``future``; True when the local pool broke."""
+        try:
+            outcome = future.result()
+        except BrokenProcessPool:
+            if window == 1:  # it ran alone: this job killed its worker
+                self.finish(job, _failure(job, "the worker process died while running this job"))
+            else:
+                suspects.append(job)
+            return True
+        except (KeyboardInterrupt, SystemExit):
+            raise
+        except BaseException as exc:  # noqa: BLE001 - a cluster failure, or unpicklable input
+            message = f"{type(exc).__name__}: {' '.join(str(exc).split()) or 'no message'}"
+            if not _transient(exc):
+                self.finish(job, _failure(job, message))
+            elif self.attempts.get(job.key, 0) < self.max_attempts:
+                queue.append(job)  # the cluster failed under it: try again
+            else:
+                self.give_up(job, f"{message} (the cluster failed under it "
+                                  f"{self.attempts[job.key]} times; not stored, a later run tries again)")
+        else:
+            self.finish(job, outcome)
+        return False
 
 
 def _failure(job: Job, message: str) -> dict[str, Any]:

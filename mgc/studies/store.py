@@ -1,18 +1,22 @@
 """The result store of a study: one SQLite file, one row per finished job.
 
-Schema (``schema_version`` 1, kept in table ``meta``)::
+Schema (``schema_version`` 2, kept in table ``meta``; SQLite ``application_id`` 0x4D474353,
+"MGCS")::
 
     CREATE TABLE jobs (
-        key         TEXT PRIMARY KEY,   -- Job.key: sha256(task, input key, options, time limit, version)
+        key         TEXT PRIMARY KEY,   -- Job.key: sha256(task, input key, options, time limit,
+                                        --                 version, code fingerprint)
         task        TEXT NOT NULL,      -- "solve", "search" or "module:function"
         input_key   TEXT NOT NULL,      -- "instance:<content hash>" or "json:<sha256>"
         method      TEXT,               -- options["method"] when there is one
         options     TEXT NOT NULL,      -- canonical JSON
         time_limit  REAL,
-        version     TEXT NOT NULL,      -- mgc version that computed the row
+        version     TEXT NOT NULL,      -- the job's version label (mgc's version by default)
+        code        TEXT NOT NULL,      -- fingerprint of the code that computed the row
         status      TEXT NOT NULL,      -- "ok" or "error"
         record      TEXT,               -- the task's JSON record (status ok; an error row
                                         -- keeps the record of a task that reported its failure)
+        certificate BLOB,               -- the record's dual certificate w (zlib of float64 LE)
         error       TEXT,               -- "ExceptionType: message" (status error)
         labels      TEXT NOT NULL,      -- JSON labels of the job that computed the row
         seconds     REAL,               -- time inside the worker
@@ -20,6 +24,22 @@ Schema (``schema_version`` 1, kept in table ``meta``)::
         run_id      TEXT NOT NULL,      -- the run that computed it
         finished_at TEXT NOT NULL       -- UTC, ISO 8601 (bookkeeping only)
     )
+    CREATE TABLE claims (               -- jobs being computed now, by which run
+        key TEXT PRIMARY KEY, run_id TEXT NOT NULL, host TEXT NOT NULL, pid INTEGER NOT NULL,
+        heartbeat REAL NOT NULL         -- time.time() of the owner's last sign of life
+    )
+
+**Only mgc stores are opened.** An existing file must be an SQLite database whose ``meta``
+table says ``schema_version`` 1 or 2 (version 1 is upgraded in place: its rows stay, keyed by
+the old rules, so they are simply never matched) or an empty database; anything else (another
+application's database, a folder, a FIFO) is refused *before* anything is written to it: no
+table is added and the journal mode is not switched.
+
+**Claims.** Several runs may share a store: before computing a job a run claims it
+(:meth:`Store.claim`, one transaction); a job claimed by another live run is not computed
+twice: the run waits for its row. A claim whose owner stopped beating for
+:data:`STALE_CLAIM_SECONDS` (or whose owner process on this host is gone) is taken over.
+Claims are released when the row is written or the run ends.
 
 Durability: the file is in WAL mode and only the process running the study writes to it
 (workers send outcomes back; the parent inserts them), one transaction per finished job, so
@@ -38,16 +58,29 @@ import datetime as _dt
 import io
 import json
 import os
+import socket
 import sqlite3
+import stat
+import time
+import zlib
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from mgc.errors import InvalidArgumentError
 
-__all__ = ["Store", "SCHEMA_VERSION", "write_table", "tidy_row", "table_text"]
+__all__ = ["Store", "SCHEMA_VERSION", "APPLICATION_ID", "STALE_CLAIM_SECONDS", "write_table",
+           "tidy_row", "table_text"]
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+
+#: SQLite ``PRAGMA application_id`` of an mgc store ("MGCS").
+APPLICATION_ID = 0x4D474353
+
+#: A claim whose owner has not beaten for this long is taken over by another run.
+STALE_CLAIM_SECONDS = 60.0
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -59,8 +92,10 @@ CREATE TABLE IF NOT EXISTS jobs (
     options TEXT NOT NULL,
     time_limit REAL,
     version TEXT NOT NULL,
+    code TEXT NOT NULL DEFAULT '',
     status TEXT NOT NULL CHECK (status IN ('ok', 'error')),
     record TEXT,
+    certificate BLOB,
     error TEXT,
     labels TEXT NOT NULL,
     seconds REAL,
@@ -69,10 +104,79 @@ CREATE TABLE IF NOT EXISTS jobs (
     finished_at TEXT NOT NULL
 );
 CREATE INDEX IF NOT EXISTS jobs_input ON jobs (input_key);
+CREATE TABLE IF NOT EXISTS claims (
+    key TEXT PRIMARY KEY,
+    run_id TEXT NOT NULL,
+    host TEXT NOT NULL,
+    pid INTEGER NOT NULL,
+    heartbeat REAL NOT NULL
+);
 """
 
-COLUMNS = ("key", "task", "input_key", "method", "options", "time_limit", "version", "status",
-           "record", "error", "labels", "seconds", "worker", "run_id", "finished_at")
+COLUMNS = ("key", "task", "input_key", "method", "options", "time_limit", "version", "code",
+           "status", "record", "certificate", "error", "labels", "seconds", "worker", "run_id",
+           "finished_at")
+
+_HOST = socket.gethostname()
+
+
+def _refuse(path: str, reason: str) -> InvalidArgumentError:
+    return InvalidArgumentError("store", path, reason)
+
+
+def _check_path(path: str, readonly: bool) -> bool:
+    """Whether the store file exists; refuse a path that is not (or cannot become) a file."""
+    if not path.strip():
+        raise InvalidArgumentError("store", path, "must be a file name such as .mgc/studies.sqlite")
+    if path.endswith(("/", os.sep)):
+        raise _refuse(path, "must name a file (PATH.sqlite), not a folder")
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        if readonly:
+            raise FileNotFoundError(2, "No such file or directory", path) from None
+        return False
+    except OSError as exc:
+        raise _refuse(path, f"cannot open it: {exc.strerror}") from None
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
+        raise _refuse(path, f"is {kind}; a store is an SQLite file")
+    return True
+
+
+def _is_foreign(db: sqlite3.Connection) -> str | None:
+    """Why an existing database is not an mgc store (None: it is one, or it is empty)."""
+    app = db.execute("PRAGMA application_id").fetchone()[0]
+    if app not in (0, APPLICATION_ID):
+        return f"its SQLite application_id is {app:#x}, not mgc's"
+    tables = {r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    if not tables:
+        return None
+    if "meta" not in tables or "jobs" not in tables:
+        return f"it holds another application's tables ({', '.join(sorted(tables)[:5])})"
+    row = db.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+    if row is None:
+        return "its meta table has no mgc schema_version"
+    if row[0] not in ("1", str(SCHEMA_VERSION)):
+        return f"schema version {row[0]!r}; this mgc reads version {SCHEMA_VERSION}"
+    return None
+
+
+def _encode_certificate(record: dict[str, Any] | None) -> bytes | None:
+    cert = record.pop("certificate", None) if isinstance(record, dict) else None
+    if not isinstance(cert, Mapping) or cert.get("kind") != "dual":
+        return None
+    w = np.asarray(cert.get("w"), dtype="<f8")
+    return zlib.compress(w.tobytes(), 6)
+
+
+def _decode_certificate(blob: bytes | None) -> np.ndarray | None:
+    if blob is None:
+        return None
+    try:
+        return np.frombuffer(zlib.decompress(blob), dtype="<f8").astype(np.float64)
+    except (zlib.error, ValueError):
+        return None
 
 
 class Store:
@@ -80,40 +184,71 @@ class Store:
 
     ``Store(path)`` creates the file (and its folder) if needed; ``Store(":memory:")`` keeps
     rows in memory (nothing is resumable); ``readonly=True`` opens an existing file without
-    writing to it. Use as a context manager or call :meth:`close`.
+    writing to it. Use as a context manager or call :meth:`close`. A path that is not an mgc
+    store is an :class:`~mgc.errors.InvalidArgumentError` naming it.
     """
 
     def __init__(self, path: str | os.PathLike[str], *, readonly: bool = False,
                  durable: bool = False, timeout: float = 30.0) -> None:
-        self.path = str(path)
+        self.path = os.fspath(path)
         self.readonly = readonly
-        if readonly:
-            if not Path(self.path).exists():
-                raise FileNotFoundError(2, "No such file or directory", self.path)
-            uri = Path(self.path).resolve().as_uri() + "?mode=ro"
-            self._db = sqlite3.connect(uri, uri=True, timeout=timeout, isolation_level=None)
-        else:
-            if self.path != ":memory:":
-                Path(self.path).parent.mkdir(parents=True, exist_ok=True)
-            self._db = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
+        memory = self.path == ":memory:"
         try:
-            self._db.execute(f"PRAGMA busy_timeout = {int(timeout * 1000)}")
-            if not readonly:
-                self._db.execute("PRAGMA journal_mode = WAL")
-                self._db.execute(f"PRAGMA synchronous = {'FULL' if durable else 'NORMAL'}")
-                self._db.executescript(_SCHEMA)
-                self._db.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)",
-                                 (str(SCHEMA_VERSION),))
-            version = self._db.execute(
-                "SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+            if memory:
+                self._db = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
+            else:
+                _check_path(self.path, readonly)
+                if readonly:
+                    uri = Path(self.path).resolve().as_uri() + "?mode=ro"
+                    self._db = sqlite3.connect(uri, uri=True, timeout=timeout, isolation_level=None)
+                else:
+                    folder = Path(self.path).parent
+                    try:
+                        folder.mkdir(parents=True, exist_ok=True)
+                    except OSError as exc:
+                        raise _refuse(self.path, f"cannot create its folder {str(folder)!r}: "
+                                      f"{exc.strerror}") from None
+                    self._db = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
+        except sqlite3.Error as exc:
+            raise _refuse(self.path, f"cannot open it: {exc}") from None
+        try:
+            self._open(readonly, durable, timeout)
         except sqlite3.DatabaseError as exc:
             self._db.close()
-            raise InvalidArgumentError("store", self.path, f"not a usable mgc study store: {exc}") from None
-        if version is None or version[0] != str(SCHEMA_VERSION):
+            raise _refuse(self.path, f"not a usable mgc study store: {exc}") from None
+        except BaseException:
             self._db.close()
-            raise InvalidArgumentError("store", self.path,
-                                       f"schema version {version and version[0]!r}; this mgc "
-                                       f"reads version {SCHEMA_VERSION}")
+            raise
+
+    def _open(self, readonly: bool, durable: bool, timeout: float) -> None:
+        db = self._db
+        db.execute(f"PRAGMA busy_timeout = {int(timeout * 1000)}")
+        why = _is_foreign(db)  # read-only look before anything is written
+        if why:
+            raise _refuse(self.path, f"not an mgc study store: {why}; mgc adds nothing to it")
+        if readonly:
+            return
+        db.execute("PRAGMA journal_mode = WAL")
+        db.execute(f"PRAGMA synchronous = {'FULL' if durable else 'NORMAL'}")
+        db.execute("BEGIN IMMEDIATE")
+        try:
+            why = _is_foreign(db)  # again, under the write lock (another process may have won)
+            if why:
+                raise _refuse(self.path, f"not an mgc study store: {why}; mgc adds nothing to it")
+            for statement in _SCHEMA.split(";"):
+                if statement.strip():
+                    db.execute(statement)
+            columns = {r[1] for r in db.execute("PRAGMA table_info(jobs)")}
+            for name, decl in (("code", "TEXT NOT NULL DEFAULT ''"), ("certificate", "BLOB")):
+                if name not in columns:  # a version-1 store: upgrade in place
+                    db.execute(f"ALTER TABLE jobs ADD COLUMN {name} {decl}")
+            db.execute("INSERT OR REPLACE INTO meta VALUES ('schema_version', ?)", (str(SCHEMA_VERSION),))
+            db.execute(f"PRAGMA application_id = {APPLICATION_ID}")
+            db.execute("COMMIT")
+        except BaseException:
+            if db.in_transaction:
+                db.execute("ROLLBACK")
+            raise
 
     # ------------------------------------------------------------------ lifecycle
     def close(self) -> None:
@@ -149,7 +284,8 @@ class Store:
         return self._db.execute("SELECT 1 FROM jobs WHERE key = ?", (key,)).fetchone() is not None
 
     def rows(self, keys: Iterable[str] | None = None) -> list[dict[str, Any]]:
-        """Rows as dicts; ``record``, ``options`` and ``labels`` decoded from JSON.
+        """Rows as dicts; ``record``, ``options`` and ``labels`` decoded from JSON,
+        ``certificate`` as a float array (or None).
 
         All rows (in insertion order) when ``keys`` is None, else those keys present, in order.
         """
@@ -162,19 +298,22 @@ class Store:
 
     def put(self, job: Any, outcome: Mapping[str, Any], *, run_id: str,
             replace: bool = False) -> dict[str, Any]:
-        """Insert the outcome of ``job`` (from :func:`mgc.studies.jobs.execute`) and commit.
+        """Insert the outcome of ``job`` (from :func:`mgc.studies.jobs.execute`), release its
+        claim, and commit (one transaction).
 
-        An existing row with the same key is kept unless ``replace`` (used to retry errors).
-        Returns the stored row.
+        An existing row with the same key is kept unless ``replace`` (used to retry errors and
+        to replace a row that failed its check). Returns the stored row.
         """
         if self.readonly:
             raise InvalidArgumentError("store", self.path, "opened read-only")
         record = outcome.get("record")
+        record = dict(record) if isinstance(record, Mapping) else record
+        certificate = _encode_certificate(record)
         values = (
             job.key, job.task, job.input_key, job.method, job.options_json, job.time_limit,
-            job.version, "ok" if outcome.get("ok") else "error",
+            job.version, getattr(job, "code", ""), "ok" if outcome.get("ok") else "error",
             json.dumps(record, allow_nan=False) if record is not None else None,
-            outcome.get("error"), json.dumps(dict(job.labels), sort_keys=True),
+            certificate, outcome.get("error"), json.dumps(dict(job.labels), sort_keys=True),
             outcome.get("seconds"), outcome.get("worker"), run_id,
             _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds"),
         )
@@ -183,11 +322,67 @@ class Store:
         try:
             self._db.execute(f"{verb} INTO jobs ({', '.join(COLUMNS)}) VALUES "
                              f"({','.join('?' * len(COLUMNS))})", values)
+            self._db.execute("DELETE FROM claims WHERE key = ?", (job.key,))
             self._db.execute("COMMIT")
         except BaseException:
             self._db.execute("ROLLBACK")
             raise
         return self.get(job.key)  # type: ignore[return-value]
+
+    # ------------------------------------------------------------------ claims
+    def claim(self, key: str, run_id: str, *, replace: bool = False) -> bool:
+        """Claim job ``key`` for ``run_id``; False when another live run holds it (or its row
+        exists already, unless ``replace``). A stale claim (see the module docstring) is taken
+        over."""
+        if self.readonly:
+            raise InvalidArgumentError("store", self.path, "opened read-only")
+        now = time.time()
+        self._db.execute("BEGIN IMMEDIATE")
+        try:
+            if not replace and self._db.execute("SELECT 1 FROM jobs WHERE key = ?",
+                                                (key,)).fetchone() is not None:
+                ok = False
+            else:
+                row = self._db.execute("SELECT run_id, host, pid, heartbeat FROM claims WHERE key = ?",
+                                       (key,)).fetchone()
+                ok = row is None or row[0] == run_id or _stale(row[1], row[2], row[3], now)
+                if ok:
+                    self._db.execute("INSERT OR REPLACE INTO claims VALUES (?, ?, ?, ?, ?)",
+                                     (key, run_id, _HOST, os.getpid(), now))
+            self._db.execute("COMMIT")
+        except BaseException:
+            self._db.execute("ROLLBACK")
+            raise
+        return ok
+
+    def heartbeat(self, run_id: str) -> None:
+        """Refresh the claims of ``run_id`` (a sign of life for other runs)."""
+        if not self.readonly:
+            self._db.execute("UPDATE claims SET heartbeat = ? WHERE run_id = ?", (time.time(), run_id))
+
+    def release(self, run_id: str, keys: Iterable[str] | None = None) -> None:
+        """Drop the claims of ``run_id`` (those of ``keys``, or all)."""
+        if self.readonly:
+            return
+        if keys is None:
+            self._db.execute("DELETE FROM claims WHERE run_id = ?", (run_id,))
+        else:
+            self._db.executemany("DELETE FROM claims WHERE run_id = ? AND key = ?",
+                                 [(run_id, k) for k in keys])
+
+    def claimed_by_others(self, keys: Iterable[str], run_id: str) -> set[str]:
+        """Those ``keys`` that another live run holds a claim on."""
+        now = time.time()
+        keys = list(keys)
+        out: set[str] = set()
+        for start in range(0, len(keys), 500):
+            chunk = keys[start:start + 500]
+            marks = ",".join("?" * len(chunk))
+            for key, owner, host, pid, beat in self._db.execute(
+                    f"SELECT key, run_id, host, pid, heartbeat FROM claims WHERE key IN ({marks})", chunk):
+                if owner != run_id and not _stale(host, pid, beat, now):
+                    out.add(key)
+        return out
 
     def integrity_check(self) -> str:
         """SQLite's ``PRAGMA integrity_check`` answer (``"ok"`` for a sound file)."""
@@ -204,11 +399,25 @@ class Store:
         write_table(self.tidy_rows(keys), path)
 
 
+def _stale(host: str, pid: int, heartbeat: float, now: float) -> bool:
+    if now - heartbeat > STALE_CLAIM_SECONDS:
+        return True
+    if host == _HOST and pid != os.getpid():
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        except PermissionError:
+            return False
+    return False
+
+
 def _decode(values: Sequence[Any]) -> dict[str, Any]:
     row = dict(zip(COLUMNS, values))
     for key in ("record", "options", "labels"):
         if row[key] is not None:
             row[key] = json.loads(row[key])
+    row["certificate"] = _decode_certificate(row["certificate"])
     return row
 
 
@@ -224,7 +433,7 @@ def tidy_row(row: Mapping[str, Any], *, drop: Sequence[str] = ("format", "versio
     ``instance_*``).
     """
     out: dict[str, Any] = {k: row.get(k) for k in ("key", "task", "input_key", "method",
-                                                   "time_limit", "version", "status", "error",
+                                                   "time_limit", "version", "code", "status", "error",
                                                    "seconds", "worker", "run_id", "finished_at")}
     out["job_seconds"] = out.pop("seconds")
     for k, v in (row.get("labels") or {}).items():

@@ -28,44 +28,50 @@ def test_ratios_to_the_best_found(tmp_path):
         report = compare([path], "greedy,ilp,lp", store=store, workers=0)
     rows = {r["method"]: r for r in report.rows}
     assert rows["greedy"]["objective"] == 1.0 and rows["greedy"]["ratio"] == 0.5
-    assert rows["ilp"]["ratio"] == 1.0 and rows["ilp"]["best_source"] == "run"
+    # (this trap is in the instance library, matched by content hash: its proven optimum 2)
+    assert rows["ilp"]["ratio"] == 1.0 and rows["ilp"]["best_known"] == 2.0
     assert rows["lp"]["objective"] is None and rows["lp"]["ratio"] is None
     assert rows["lp"]["bound_ratio"] == pytest.approx(1.0)
     assert rows["greedy"]["bound_ratio"] >= 1.0
     assert report.inconsistencies == [] and report.computed == 3
 
 
-@pytest.mark.parametrize("style", ["hash-list", "file-map", "relative-path"])
-def test_solutions_file_is_found_and_read(tmp_path, style):
+@pytest.mark.parametrize("style", ["hash-list", "hash-map", "library"])
+def test_a_named_solutions_file_is_read_by_content_hash(tmp_path, style):
     inst, path = _trap(tmp_path)
     if style == "hash-list":
         doc = {"instances": [{"content_hash": inst.content_hash, "value": 2.0, "status": "optimal"}]}
-    elif style == "file-map":
-        doc = {"solutions": {"trap.json": {"opt": 2.0, "tag": "optimal"}}}
+    elif style == "hash-map":
+        doc = {"solutions": {"whatever": {"hash": inst.content_hash, "opt": 2.0, "tag": "optimal"}}}
     else:
-        doc = {"instances": [{"file": "trap.json", "objective": 2.0, "status": "optimal"}]}
-    (tmp_path / "solutions.json").write_text(json.dumps(doc))
+        doc = {"format": "mgc-solutions", "version": 1, "instances": [
+            {"content_hash": inst.content_hash, "file": "elsewhere/renamed.json",
+             "optimum": {"value": 2.0, "tag": "opt"}}]}
+    sols = tmp_path / "named.json"
+    sols.write_text(json.dumps(doc))
     with Store(":memory:") as store:
-        report = compare([path], ["greedy"], store=store, workers=0)
+        report = compare([path], ["greedy"], store=store, workers=0, solutions=sols)
     row = report.rows[0]
     assert row["best_known"] == 2.0 and row["best_source"] == "solutions (optimal)"
     assert row["ratio"] == 0.5
 
 
-def test_the_library_solutions_format(tmp_path):
-    inst, path = _trap(tmp_path)
-    sub = tmp_path / "lib" / "traps"
-    sub.mkdir(parents=True)
-    moved = sub / "renamed.json"
-    mgc.save(inst, moved)
-    doc = {"format": "mgc-solutions", "version": 1, "instances": [
-        {"content_hash": "0" * 64, "file": "traps/renamed.json",
-         "optimum": {"value": 1.75, "tag": "best", "bound": 2.5, "status": "feasible"}}]}
-    (tmp_path / "lib" / "solutions.json").write_text(json.dumps(doc))
-    with Store(":memory:") as store:  # found by its path relative to the solutions file
-        row = compare([moved], ["greedy"], store=store, workers=0).rows[0]
-    assert row["best_known"] == 1.75 and row["best_source"] == "solutions (best_known)"
-    assert row["ratio"] == pytest.approx(1 / 1.75)
+def test_a_planted_solutions_file_or_a_file_name_match_is_never_used(tmp_path):
+    """Issue 11: a solutions.json in a parent folder, or an entry naming the file, rated a
+    proven optimum 0.0101; only a named file or the library's own, by content hash, count."""
+    inst = mgc.Instance.from_covers([[{0: 3.25}, {1: 1.5}], [{0: 3.25}]], n_targets=2)
+    path = tmp_path / "trap.json"
+    mgc.save(inst, path)
+    planted = {"instances": [{"file": "trap.json", "objective": 198.0, "status": "optimal"},
+                             {"content_hash": "0" * 64, "file": "trap.json", "value": 99.0}],
+               "solutions": {"trap.json": {"opt": 198.0, "tag": "optimal"}}}
+    (tmp_path / "solutions.json").write_text(json.dumps(planted))
+    with Store(":memory:") as store:
+        row = compare([path], ["ilp"], store=store, workers=0).rows[0]
+        assert row["best_source"] == "run" and row["ratio"] == 1.0
+        named = compare([path], ["ilp"], store=store, workers=0,
+                        solutions=tmp_path / "solutions.json").rows[0]
+    assert named["best_source"] == "run" and named["ratio"] == 1.0
 
 
 def test_the_instance_library_is_used_when_present():
@@ -83,7 +89,8 @@ def test_the_instance_library_is_used_when_present():
 def test_a_wrong_proven_optimum_or_bound_is_reported(tmp_path):
     inst, path = _trap(tmp_path)
     sols = tmp_path / "elsewhere.json"
-    sols.write_text(json.dumps({"instances": {"trap.json": {"value": 1.5, "status": "optimal"}}}))
+    sols.write_text(json.dumps({"instances": {"trap.json": {"value": 1.5, "status": "optimal",
+                                                            "content_hash": inst.content_hash}}}))
     with Store(":memory:") as store:
         report = compare([path], ["ilp"], store=store, workers=0, solutions=sols)
     assert len(report.inconsistencies) == 1 and "exceeds the proven optimum" in report.inconsistencies[0]
@@ -134,8 +141,9 @@ def test_cli_bad_files_exit_2(tmp_path, capsys):
 
 
 def test_cli_method_options_reach_the_solver(instance_files, capsys):
+    # A job that failed makes the run exit 1 (its row says why).
     assert main(["compare", str(instance_files[0]), "--methods", "brute-force", "--store", "none",
-                 "-j", "0", "--json", "--option", "brute-force:max_assignments=2"]) == 0
+                 "-j", "0", "--json", "--option", "brute-force:max_assignments=2"]) == 1
     row = json.loads(capsys.readouterr().out)["rows"][0]
     assert row["status"] == "error" and "ProblemTooLargeError" in row["error"]
 

@@ -28,7 +28,7 @@ def broken_backend(monkeypatch):
 def test_record_is_the_result_document_with_instance_facts():
     rec = solve(INST, method="lp")
     assert rec["format"] == "mgc-result" and rec["status"] == "relaxation"
-    assert "certificate" not in rec
+    assert rec["certificate"]["kind"] == "dual" and len(rec["certificate"]["w"]) == INST.n_targets
     assert all(len(v) <= MAX_STAT_LIST for v in rec["stats"].values() if isinstance(v, list))
     assert rec["instance"]["content_hash"] == INST.content_hash
 
