@@ -75,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.table is not None:
         check_output_path(args.table)
-    store_path = args.store or DEFAULT_STORE
+    store_path = DEFAULT_STORE if args.store is None else args.store
     store = Store(":memory:" if store_path == "none" else store_path)
     try:
         report = compare(args.files, args.methods, store=store, time_limit=args.time_limit,

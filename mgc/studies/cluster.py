@@ -59,18 +59,25 @@ def _stop(procs: list[subprocess.Popen], address: str | None) -> None:
 
 @contextmanager
 def local_dask_cluster(folder: str | os.PathLike[str], *, workers: int = 2,
-                       timeout: float = 60.0) -> Iterator[dict[str, Any]]:
+                       timeout: float = 60.0, nanny: bool = False,
+                       allowed_failures: int | None = None) -> Iterator[dict[str, Any]]:
     """Run ``dask scheduler`` and ``workers`` ``dask worker`` processes on 127.0.0.1.
 
     ``folder`` receives the scheduler file, the workers' directories and the processes' logs.
-    Yields ``{"address", "scheduler_file", "folder"}``. Raises ``TimeoutError`` (or
-    ``RuntimeError`` if a process dies) when the cluster is not up within ``timeout`` s.
+    With ``nanny`` each worker runs under a nanny that restarts it when it dies;
+    ``allowed_failures`` sets how many worker deaths a task survives before the scheduler
+    gives up on it (``KilledWorker``; Dask's default is 3). Yields ``{"address",
+    "scheduler_file", "folder", "processes"}`` (the scheduler's process first). Raises
+    ``TimeoutError`` (or ``RuntimeError`` if a process dies) when the cluster is not up within
+    ``timeout`` s.
     """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     dask = str(Path(sys.executable).parent / "dask")
     sched_file = folder / "scheduler.json"
     env = dict(os.environ, DASK_DISTRIBUTED__WORKER__DAEMON="False")
+    if allowed_failures is not None:
+        env["DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES"] = str(int(allowed_failures))
     procs: list[subprocess.Popen] = []
     logs = []
     address = None
@@ -89,14 +96,15 @@ def local_dask_cluster(folder: str | os.PathLike[str], *, workers: int = 2,
         address = json.loads(sched_file.read_text())["address"]
         for i in range(workers):
             start(["worker", "--scheduler-file", str(sched_file), "--nthreads", "1",
-                   "--no-nanny", "--no-dashboard", "--host", "127.0.0.1",
+                   "--nanny" if nanny else "--no-nanny", "--no-dashboard", "--host", "127.0.0.1",
                    "--local-directory", str(folder / f"w{i}"), "--name", f"w{i}"],
                   f"worker{i}.log")
         from distributed import Client
 
         with Client(address, timeout=timeout, set_as_default=False) as client:
             client.wait_for_workers(workers, timeout=timeout)
-        yield {"address": address, "scheduler_file": str(sched_file), "folder": folder}
+        yield {"address": address, "scheduler_file": str(sched_file), "folder": folder,
+               "processes": procs}
     finally:
         _stop(procs, address)
         for fh in logs:

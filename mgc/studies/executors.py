@@ -29,6 +29,7 @@ Dask. Connecting fails after ``connect_timeout`` seconds (default
 from __future__ import annotations
 
 import contextlib
+import logging
 import multiprocessing
 import os
 import signal
@@ -49,7 +50,7 @@ __all__ = ["InlineExecutor", "open_executor", "local_executor", "default_workers
 PRELOAD = ["mgc.studies._preload"]
 
 #: Seconds to wait for a Dask scheduler to answer before giving up.
-CONNECT_TIMEOUT = 5.0
+CONNECT_TIMEOUT = 3.0
 
 #: Seconds without a connection to the scheduler after which a run gives up.
 LOST_AFTER = 5.0
@@ -118,12 +119,34 @@ def _signals_blocked() -> Iterator[None]:
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
+def _quiet_resource_tracker() -> None:
+    """Start multiprocessing's resource tracker with its stderr on /dev/null: when a study
+    is killed its only output would be "leaked semaphore" warnings about the pool we could not
+    close, lines that say nothing to the user."""
+    from multiprocessing import resource_tracker
+
+    tracker = resource_tracker._resource_tracker  # noqa: SLF001 - no public way to ask
+    if getattr(tracker, "_fd", None) is not None:
+        return
+    sys.stderr.flush()
+    saved = os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        resource_tracker.ensure_running()
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+
+
 class _LocalPool(ProcessPoolExecutor):
     """A ProcessPoolExecutor whose processes start with SIGINT blocked and can be killed."""
 
     def __init__(self, workers: int, ctx: Any) -> None:
         os.environ[PARENT_ENV] = str(os.getpid())
         with _signals_blocked():
+            _quiet_resource_tracker()
             super().__init__(max_workers=workers, mp_context=ctx, initializer=_worker_start,
                              initargs=(os.getpid(),))
 
@@ -256,10 +279,25 @@ def _dask_executor(scheduler: str | None, scheduler_file: str | None,
         raise InvalidArgumentError("scheduler", scheduler, "must be an address like tcp://HOST:PORT")
     if scheduler_file is not None and not os.path.exists(scheduler_file):
         raise FileNotFoundError(2, "No such file or directory", scheduler_file)
+    target = scheduler or scheduler_file
+    # Our client's troubles (a lost scheduler, a worker gone) are reported by the run in one
+    # line; distributed's own log lines about them are not shown meanwhile.
+    quiet = logging.getLogger("distributed")
+    level = quiet.level
+    quiet.setLevel(logging.CRITICAL)
+    try:
+        with _connected(scheduler, scheduler_file, target, connect_timeout) as out:
+            yield out
+    finally:
+        quiet.setLevel(level)
+
+
+@contextlib.contextmanager
+def _connected(scheduler: str | None, scheduler_file: str | None, target: str | None,
+               connect_timeout: float) -> Iterator[tuple[Executor, int]]:
     import dask
     from distributed import Client
 
-    target = scheduler or scheduler_file
     try:
         # A short connect timeout for the first contact and for reconnecting: a dead
         # address is reported in seconds, and a lost scheduler noticed in seconds.
