@@ -33,13 +33,19 @@ def test_local_processes_match_in_process_and_repeat_is_answered_from_store(tmp_
     jobs = _solve_jobs(small_instances)
     with Store(":memory:") as mem:
         inline = run_jobs(jobs, store=mem, workers=0)
+    # Two jobs that can only finish when two different processes run them at once: under
+    # load one worker may take every solve job, but not both of these.
+    meet = [Job("mgc.testing.tasks:rendezvous", {"folder": str(tmp_path / "meet"), "count": 2, "i": i})
+            for i in range(2)]
     seen = []
     with Store(tmp_path / "s.sqlite") as store:
-        local = run_jobs(jobs, store=store, workers=2, progress=seen.append)
-        assert local.computed == len(jobs) and local.from_store == 0 and local.errors == 0
+        local = run_jobs(meet + jobs, store=store, workers=2, progress=seen.append)
+        assert local.computed == len(jobs) + 2 and local.from_store == 0 and local.errors == 0
+        met, local.outcomes = local.outcomes[:2], local.outcomes[2:]
         assert _essence(local) == _essence(inline)
-        assert len(seen) == len(jobs) + 1 and seen[-1] is None
-        pids = {o.row["worker"] for o in local.outcomes}
+        assert len(seen) == len(jobs) + 3 and seen[-1] is None
+        assert len({o.row["worker"] for o in met}) == 2
+        pids = {o.row["worker"] for o in local.outcomes + met}
         assert len(pids) == 2 and os.getpid() not in {int(p.rsplit(":", 1)[1]) for p in pids}
         again = run_jobs(jobs, store=store, workers=2)
         assert again.computed == 0 and again.from_store == len(jobs)
