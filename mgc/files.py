@@ -53,7 +53,7 @@ from mgc.errors import FormatError, InvalidArgumentError
 
 __all__ = ["read_document", "parse_document", "read_text", "check_depth", "check_text",
            "write_text_atomic", "write_bytes_atomic", "check_output_path",
-           "remove_temporary_files", "max_read_bytes", "MAX_DEPTH", "JSON_MEMORY_FACTOR",
+           "remove_temporary_files", "max_read_bytes", "pid_alive", "MAX_DEPTH", "JSON_MEMORY_FACTOR",
            "GZIP_MAX_RATIO", "GZIP_MIN_ALLOWANCE"]
 
 #: Deepest JSON nesting accepted (mgc's own documents nest at most 6 deep; ``meta`` is free-form).
@@ -382,7 +382,8 @@ def _temp_prefix(name: str) -> str:
 _STALE = re.compile(r"^\.(?P<stem>.*)\.(?P<host>[A-Za-z0-9_-]+)-(?P<pid>\d+)\.[^.]+\.tmp$")
 
 
-def _alive(pid: int) -> bool:
+def pid_alive(pid: int) -> bool:
+    """Whether process ``pid`` exists on this host (one that is not ours counts as alive)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -405,7 +406,7 @@ def _sweep_stale(folder: Path, name: str) -> None:
         if not match or match["stem"] != stem or match["host"] != _HOST:
             continue
         pid = int(match["pid"])
-        if pid == os.getpid() or _alive(pid):
+        if pid == os.getpid() or pid_alive(pid):
             continue
         try:
             st = entry.stat(follow_symlinks=False)

@@ -81,19 +81,12 @@ def die_with_parent(parent: int | None = None, *, watchdog: bool = True) -> None
     if os.getppid() != ppid or ppid == 1:  # the parent died before we could ask
         os._exit(1)
 
-    def alive(pid: int) -> bool:
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            return False
-        except PermissionError:
-            return True
-        return True
+    from mgc.files import pid_alive
 
     def watch() -> None:
         while True:
             time.sleep(1.0)
-            if os.getppid() != ppid or (parent is not None and not alive(parent)):
+            if os.getppid() != ppid or (parent is not None and not pid_alive(parent)):
                 os._exit(1)
 
     if watchdog:

@@ -403,12 +403,9 @@ def _stale(host: str, pid: int, heartbeat: float, now: float) -> bool:
     if now - heartbeat > STALE_CLAIM_SECONDS:
         return True
     if host == _HOST and pid != os.getpid():
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            return True
-        except PermissionError:
-            return False
+        from mgc.files import pid_alive
+
+        return not pid_alive(pid)
     return False
 
 
