@@ -57,14 +57,16 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from mgc.files import check_output_path
+    from mgc.plotting import check_path
     from mgc.sensing import Camera, Pose, Uncertainty, plot_uncertainty_map, uncertainty_map
 
     from mgc.errors import InvalidArgumentError
-    from mgc.plotting import check_path
 
     out = args.out if args.out is not None else (None if args.json else "sensing-map.png")
-    if out is not None:
+    if out is not None:  # before the work: the format (extension), the dpi and the path
         check_path(out, dpi=args.dpi)
+        check_output_path(out)
     elif args.dpi is not None:
         raise InvalidArgumentError("--dpi", args.dpi, "applies only when a figure is written")
     camera = Camera.from_fov(args.resolution[0], args.resolution[1], args.fov, axis=args.fov_axis)
