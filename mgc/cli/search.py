@@ -1,4 +1,4 @@
-"""``mgc search --sizes 2x2x2,3x3x6 --objective greedy/opt [--strategy both] [--save DIR]``."""
+"""``mgc search --sizes 2x2x2,3x3x6 --objective greedy/opt [--exact | --strategy both] [--save DIR]``."""
 
 from __future__ import annotations
 
@@ -14,12 +14,24 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--objective", action="append", default=None, metavar="RATIO",
                         help="greedy/opt (default), opt/lp, METHOD/opt, METHOD, or 'all' for every "
                              "registered method (repeatable)")
-    parser.add_argument("--quality", default="integer", help="unweighted, integer (default) or uniform")
-    parser.add_argument("--levels", type=int, default=None, metavar="L", help="quality levels")
+    parser.add_argument("--exact", action="store_true",
+                        help="the exact adversary: the worst weights of every structure by LP, "
+                             "structures enumerated (small sizes: a proof) or annealed "
+                             "(greedy, lazy-greedy, local-search, non-oblivious-local-search, "
+                             "lp-round, opt/lp)")
+    parser.add_argument("--quality", default="integer",
+                        help="unweighted, integer (default) or uniform (sampling only)")
+    parser.add_argument("--levels", type=int, default=None, metavar="L",
+                        help="sampling: quality levels 0..L; --exact: at most L distinct "
+                             "qualities per target (1: weighted set systems; default any)")
+    parser.add_argument("--max-structures", type=int, default=None, metavar="N",
+                        help="--exact: enumerate a size when it has at most N structures "
+                             "(default 3000)")
     parser.add_argument("--density", type=float, default=0.3, help="share of non-zeros in random starts")
     budget = parser.add_mutually_exclusive_group()
     budget.add_argument("--solves", type=int, default=None, metavar="N",
-                        help="budget in solver calls per search (default 2000)")
+                        help="budget per search: solver calls (default 2000), or LP solves "
+                             "with --exact (default 20000)")
     budget.add_argument("--seconds", type=float, default=None, metavar="S", help="budget in seconds per search")
     parser.add_argument("--strategy", default="anneal", help="anneal (default), hypothesis or both")
     parser.add_argument("--hypothesis-targeted", action="store_true",
@@ -36,8 +48,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
-def _sizes(text: str) -> list[tuple[int, int, int]]:
-    from mgc.errors import InvalidInstanceError
+def parse_sizes(text: str) -> list[tuple[int, int, int]]:
+    """``"2x2x2,3x3x6"`` -> [(2, 2, 2), (3, 3, 6)] (an InvalidArgumentError otherwise)."""
+    from mgc.errors import InvalidArgumentError
 
     out = []
     for part in text.split(","):
@@ -45,13 +58,13 @@ def _sizes(text: str) -> list[tuple[int, int, int]]:
         try:
             k, m, n = (int(b) for b in bits)
         except ValueError:
-            raise InvalidInstanceError("--sizes", part, "must be KxMxN, e.g. 2x2x4") from None
+            raise InvalidArgumentError("--sizes", part, "must be KxMxN, e.g. 2x2x4") from None
         out.append((k, m, n))
     return out
 
 
 def _objectives(values: list[str] | None) -> list[str]:
-    from mgc.studies.search import default_objectives
+    from mgc.search import default_objectives
 
     out: list[str] = []
     for v in values or ["greedy/opt"]:
@@ -64,21 +77,24 @@ def run(args: argparse.Namespace) -> int:
     import os
     import sys
 
+    from mgc.errors import InvalidArgumentError
     from mgc.io import from_document, save
-    from mgc.studies.search import parse_objective, search
+    from mgc.search import BRUTE_FORCE_LIMIT, parse_objective, search
 
-    from mgc.errors import InvalidInstanceError
-
-    sizes = _sizes(args.sizes)
+    sizes = parse_sizes(args.sizes)
     objectives = _objectives(args.objective)
     if args.output and len(sizes) * len(objectives) != 1:
-        raise InvalidInstanceError("--output", args.output, "needs exactly one size and one objective")
+        raise InvalidArgumentError("--output", args.output, "needs exactly one size and one objective")
     for o in objectives:
         parse_objective(o)
     params = {"objective": None, "quality": args.quality, "levels": args.levels,
               "density": args.density, "solves": args.solves, "seconds": args.seconds,
               "strategy": args.strategy, "rng": args.seed,
               "hypothesis_targeted": args.hypothesis_targeted}
+    if args.exact:
+        params.update(exact=True, max_structures=args.max_structures)
+    elif args.max_structures is not None:
+        raise InvalidArgumentError("--max-structures", args.max_structures, "needs --exact")
     records = []
     if args.workers or args.scheduler or args.store:
         from mgc.studies.jobs import Job
@@ -95,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
             if not o.ok:
                 print(f"mgc search: error: {o.job.labels['size']} {o.job.labels['objective']}: {o.error}",
                       file=sys.stderr)
-                return 2 if "InvalidInstanceError" in (o.error or "") else 1
+                return 2 if "Invalid" in (o.error or "") else 1
             records.append(o.record)
     else:
         for (k, m, n) in sizes:
@@ -107,40 +123,50 @@ def run(args: argparse.Namespace) -> int:
         for rec in records:
             if rec["shrunk"] is not None:
                 inst = from_document(rec["shrunk"])
-                tag = rec["objective"].replace("/", "-")
-                k, m, n = rec["sizes"]
-                rec["saved"] = os.path.join(args.save, f"{tag}-{rec['quality']}-k{k}m{m}n{n}.json")
+                rec["saved"] = os.path.join(args.save, f"{inst.name}.json")
                 save(inst, rec["saved"])
     if args.output:
         if records[0]["shrunk"] is None:
-            raise InvalidInstanceError("--output", args.output, "the search found no instance to write")
+            raise InvalidArgumentError("--output", args.output, "the search found no instance to write")
         records[0]["saved"] = args.output
         save(from_document(records[0]["shrunk"]), args.output)
     violations = [r["violation"] for r in records if r["violation"]]
     if args.json:
         print(json.dumps({"searches": records, "violations": violations}, allow_nan=False))
     else:
-        head = ("size", "objective", "quality", "strategy", "worst", "guarantee", "shrunk", "shrunk ratio",
-                "solves", "seconds")
-        table = [head]
-        for r in records:
-            sh = r["shrunk_sizes"]
-            table.append(("x".join(map(str, r["sizes"])), r["objective"], r["quality"], r["strategy"],
-                          "-" if r["ratio"] is None else f"{r['ratio']:.6f}",
-                          "-" if r["guarantee"] is None else f"{r['guarantee']:.6f}",
-                          "-" if sh is None else "x".join(map(str, sh)),
-                          "-" if r["shrunk_ratio"] is None else f"{r['shrunk_ratio']:.6f}",
-                          str(r["solves"]), f"{r['seconds']:.2f}"))
-        widths = [max(len(row[i]) for row in table) for i in range(len(head))]
-        for row in table:
-            print("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip())
-        from mgc.studies.search import BRUTE_FORCE_LIMIT
-
+        print(_table(records))
         print(f"every ratio above was verified by the ILP and, up to {BRUTE_FORCE_LIMIT} "
               "assignments, by brute force")
+        if args.exact:
+            print("infimum: the LPs' supremum over the size (attained, or approached by the "
+                  "instance); proof: exhaustive (every structure) or guarantee (= the proven bound)")
         for r in records:
             if r.get("saved"):
                 print(f"saved {r['saved']}")
     for v in violations:
         print(f"mgc search: SOLVER BUG: {v}", file=sys.stderr)
     return 1 if violations else 0
+
+
+def _table(records: list[dict]) -> str:
+    exact = any(r.get("exact") for r in records)
+    head = ["size", "objective", "quality", "strategy", "worst", "guarantee", "shrunk", "shrunk ratio"]
+    head += ["infimum", "proof"] if exact else []
+    head += ["LPs" if exact else "solves", "seconds"]
+    table = [tuple(head)]
+    for r in records:
+        sh = r["shrunk_sizes"]
+        row = ["x".join(map(str, r["sizes"])), r["objective"], r["quality"], r["strategy"],
+               "-" if r["ratio"] is None else f"{r['ratio']:.6f}",
+               "-" if r["guarantee"] is None else f"{r['guarantee']:.6f}",
+               "-" if sh is None else "x".join(map(str, sh)),
+               "-" if r["shrunk_ratio"] is None else f"{r['shrunk_ratio']:.6f}"]
+        if exact:
+            ex = r.get("exact") or {}
+            inf = ex.get("infimum")
+            row += ["-" if inf is None else f"{inf:.6f}" + ("" if ex.get("attained") else " (approached)"),
+                    ex.get("proof") or "-"]
+        row += [str(r["solves"] if not r.get("exact") else r["exact"]["lp_solves"]), f"{r['seconds']:.2f}"]
+        table.append(tuple(row))
+    widths = [max(len(row[i]) for row in table) for i in range(len(head))]
+    return "\n".join("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in table)

@@ -8,7 +8,6 @@
   or on a Dask cluster (:mod:`mgc.studies.executors`).
 * :func:`compare` (:mod:`mgc.studies.comparison`): methods x instance files, ratios to the best
   known value; behind ``mgc compare``.
-* :mod:`mgc.studies.search`: the counterexample search behind ``mgc search``.
 """
 
 from __future__ import annotations
@@ -25,7 +24,6 @@ _EXPORTS = {
     "JobOutcome": "mgc.studies.runner",
     "open_executor": "mgc.studies.executors",
     "compare": "mgc.studies.comparison",
-    "search": "mgc.studies.search",
 }
 
 __all__ = list(_EXPORTS)

@@ -44,7 +44,7 @@ __all__ = ["Job", "TASKS", "resolve_task", "execute", "canonical_json", "input_k
 #: Registered task names and the functions they stand for.
 TASKS: dict[str, str] = {
     "solve": "mgc.studies.tasks:solve",
-    "search": "mgc.studies.search:search_task",
+    "search": "mgc.search:search_task",
 }
 
 #: A job with a time limit T is stopped by force (where the worker allows it, see

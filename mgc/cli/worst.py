@@ -1,0 +1,64 @@
+"""``mgc worst --sizes 2x2x2,2x2x4 --methods greedy,local-search,lp [--levels L] [--json]``."""
+
+from __future__ import annotations
+
+import argparse
+
+NAME = "worst"
+HELP = ("the worst ratio of each method at each size, by the exact adversary, and whether it "
+        "is proven")
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--sizes", default="2x2x2,2x2x3,2x2x4", metavar="KxMxN,...",
+                        help="most robots x trajectories x targets, comma-separated "
+                             "(default 2x2x2,2x2x3,2x2x4)")
+    parser.add_argument("--methods", default=None, metavar="M,...",
+                        help="methods with an exact adversary (default greedy, lazy-greedy, "
+                             "local-search, non-oblivious-local-search, lp-round, lp)")
+    parser.add_argument("--levels", type=int, default=None, metavar="L",
+                        help="at most L distinct qualities per target (1: weighted set systems; "
+                             "default any)")
+    budget = parser.add_mutually_exclusive_group()
+    budget.add_argument("--solves", type=int, default=None, metavar="N",
+                        help="LP solves per cell (default 20000)")
+    budget.add_argument("--seconds", type=float, default=None, metavar="S", help="seconds per cell")
+    parser.add_argument("--max-structures", type=int, default=None, metavar="N",
+                        help="enumerate a size when it has at most N structures (default 3000)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the annealing over structures")
+    parser.add_argument("--save", metavar="DIR", help="write each cell's worst instance to DIR")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def run(args: argparse.Namespace) -> int:
+    import json
+    import os
+    import sys
+
+    from mgc.cli.search import parse_sizes
+    from mgc.io import save
+    from mgc.search.worst import DEFAULT_METHODS, format_rows, worst_table
+
+    sizes = parse_sizes(args.sizes)
+    methods = DEFAULT_METHODS if args.methods is None else \
+        tuple(dict.fromkeys(s.strip() for s in args.methods.split(",") if s.strip()))
+    rows = worst_table(sizes, methods, levels=args.levels, solves=args.solves,
+                       seconds=args.seconds, rng=args.seed, max_structures=args.max_structures,
+                       progress=None if args.json else lambda text: print(text, file=sys.stderr))
+    if args.save:
+        os.makedirs(args.save, exist_ok=True)
+        for r in rows:
+            if r.instance is not None:
+                save(r.instance, os.path.join(args.save, f"{r.instance.name}.json"))
+    violations = [r.violation for r in rows if r.violation]
+    if args.json:
+        print(json.dumps({"rows": [r.to_dict() for r in rows], "violations": violations},
+                         allow_nan=False))
+    else:
+        print(format_rows(rows))
+        print("worst ratio: verified on the instance (ILP and brute force agree on OPT); "
+              "proven (exhaustive): every structure of the size; proven (guarantee): equals "
+              "the method's proven bound; upper bound: the worst found")
+    for v in violations:
+        print(f"mgc worst: SOLVER BUG: {v}", file=sys.stderr)
+    return 1 if violations else 0

@@ -1,0 +1,65 @@
+"""``mgc search``: sampling and exact searches, files, errors, exit status on a violation."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import mgc
+from mgc.cli import main
+from mgc.search import Objective
+
+
+def test_cli_search(tmp_path, capsys):
+    out = tmp_path / "cx"
+    assert main(["search", "--sizes", "2x2x2", "--objective", "greedy/opt,opt/lp", "--solves", "300",
+                 "--save", str(out), "--json", "--no-progress"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [s["objective"] for s in doc["searches"]] == ["greedy/opt", "opt/lp"]
+    assert doc["violations"] == []
+    saved = sorted(p.name for p in out.iterdir())
+    assert saved == ["greedy-opt-integer-k2m2n2.json", "opt-lp-integer-k2m2n2.json"]
+    inst = mgc.load(out / saved[0])
+    ratio = mgc.solve(inst, method="greedy").objective / mgc.solve(inst, method="ilp").objective
+    assert ratio == doc["searches"][0]["shrunk_ratio"] == inst.meta["ratio"] >= 0.5
+    one = tmp_path / "one.json"
+    assert main(["search", "--sizes", "2x2x2", "--solves", "300", "-o", str(one), "--no-progress"]) == 0
+    assert mgc.load(one) == inst  # reproducible: the same bytes' instance for the same seed
+    assert main(["search", "--sizes", "2x2x2,2x2x3", "-o", str(one), "--no-progress"]) == 2
+    assert main(["search", "--sizes", "2x2x2", "--solves", "100", "--no-progress"]) == 0
+    assert "verified" in capsys.readouterr().out
+
+
+def test_cli_search_exact(tmp_path, capsys):
+    out = tmp_path / "lp.json"
+    assert main(["search", "--exact", "--sizes", "2x2x4", "--objective", "opt/lp", "--levels", "1",
+                 "--no-progress", "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "infimum" in text and "exhaustive" in text and "0.750000" in text
+    inst = mgc.load(out)
+    assert inst.meta["exact"]["proof"] == "guarantee" and inst.meta["ratio"] == 0.75
+    assert main(["search", "--exact", "--sizes", "2x2x2", "--objective", "local-search/opt",
+                 "--json", "--no-progress"]) == 0
+    rec = json.loads(capsys.readouterr().out)["searches"][0]
+    assert rec["exact"]["proof"] == "guarantee" and rec["shrunk_ratio"] == 0.5
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--sizes", "2x2"], "KxMxN"), (["--sizes", "0x2x2"], "k"),
+    (["--objective", "bogus"], "unknown method"), (["--density", "2"], "density"),
+    (["--quality", "bad"], "quality"), (["--max-structures", "5"], "needs --exact"),
+    (["--exact", "--objective", "best/opt"], "no exact adversary"),
+])
+def test_cli_search_bad_arguments(args, message, capsys):
+    assert main(["search", "--solves", "10", "--no-progress", *args]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_cli_search_exits_1_on_a_guarantee_violation(monkeypatch, capsys):
+    # Pretend the guarantee were 0.9: the trap (0.5) then violates it, as a greedy bug would.
+    monkeypatch.setattr(Objective, "guarantee", lambda self, k: (0.9, "a stricter claim"))
+    assert main(["search", "--sizes", "2x2x2", "--solves", "2000", "--no-progress", "--json"]) == 1
+    captured = capsys.readouterr()
+    assert "SOLVER BUG" in captured.err and json.loads(captured.out)["violations"]
