@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _common import write  # noqa: E402
 
-from mgc.studies.search import default_objectives, search  # noqa: E402
+from mgc.search import default_objectives, search  # noqa: E402
 
 SIZES = [(2, 2, 2), (2, 2, 4), (2, 3, 6), (3, 2, 6), (3, 3, 6), (3, 3, 9), (4, 3, 8), (5, 3, 10)]
 OBJECTIVES = [("greedy/opt", "integer"), ("opt/lp", "unweighted")]

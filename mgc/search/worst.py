@@ -88,6 +88,7 @@ def worst_table(sizes: Sequence[tuple[int, int, int]], methods: Sequence[str] = 
     """
     from mgc.search.driver import search
     from mgc.search.exact import EXACT_METHODS
+    from mgc.search.objective import parse_objective
 
     for method in methods:
         if method not in EXACT_METHODS:
@@ -101,10 +102,11 @@ def worst_table(sizes: Sequence[tuple[int, int, int]], methods: Sequence[str] = 
                          seconds=seconds, rng=rng, max_structures=max_structures)
             ex = rep.exact or {}
             inst = rep.shrunk
+            g = parse_objective(objective).guarantee(k)
             row = WorstRow(sizes=(k, m, n), method=method, objective=objective, levels=levels,
                            ratio=1.0 if rep.shrunk_ratio is None else rep.shrunk_ratio,
                            infimum=float(ex.get("infimum", 1.0)), attained=bool(ex.get("attained", True)),
-                           status=_status(ex), guarantee=rep.guarantee, instance=inst,
+                           status=_status(ex), guarantee=None if g is None else g[0], instance=inst,
                            instance_sizes=None if inst is None else
                            [inst.n_robots, int(inst.trajectory_counts.max()), inst.n_targets],
                            structures=int(ex.get("structures", 0)),

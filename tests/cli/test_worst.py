@@ -1,0 +1,27 @@
+"""``mgc worst``: the table, JSON, saved instances, errors."""
+
+from __future__ import annotations
+
+import json
+
+import mgc
+from mgc.cli import main
+
+
+def test_cli_worst(tmp_path, capsys):
+    assert main(["worst", "--sizes", "2x2x2", "--methods", "greedy,local-search", "--levels", "1",
+                 "--save", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "greedy/opt" in out and "local-search/opt" in out and "proven (guarantee)" in out
+    saved = sorted(p.name for p in tmp_path.iterdir())
+    assert saved == ["greedy-opt-exact-l1-k2m2n2.json", "local-search-opt-exact-l1-k2m2n2.json"]
+    assert mgc.load(tmp_path / saved[0]).meta["exact"]["proof"] == "guarantee"
+    assert main(["worst", "--sizes", "2x2x2", "--methods", "lp", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["rows"][0]["ratio"] == 1.0 and doc["rows"][0]["status"] == "proven (exhaustive)"
+
+
+def test_cli_worst_bad_arguments(capsys):
+    assert main(["worst", "--methods", "best"]) == 2
+    assert "no exact adversary" in capsys.readouterr().err
+    assert main(["worst", "--sizes", "2x2"]) == 2
