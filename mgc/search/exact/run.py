@@ -139,9 +139,9 @@ def exact_search(method: str, k: int, m: int, n: int, *, levels: int | None = No
                  progress: Callable[[int, float], None] | None = None) -> ExactOutcome:
     """The worst ratio of ``method`` at sizes up to (k, m, n) (module docstring).
 
-    ``solves`` / ``seconds``: the budget (LP solves / wall time) for the annealing phase and
-    for the exhaustive phases together (an exhaustive phase cut short is not exhaustive);
-    default ``solves=20000``. ``stop_at``: a ratio at or below which nothing can be worse
+    ``solves`` / ``seconds``: the budget (LP solves plus one per structure visited / wall
+    time) for the exhaustive phases and the annealing together (an exhaustive phase cut short
+    is not exhaustive); default ``solves=20000``. ``stop_at``: a ratio at or below which nothing can be worse
     (the method's guarantee). ``progress(lp_solves, best ratio)`` is called per structure.
     """
     kind = kind_of(method)
@@ -150,14 +150,16 @@ def exact_search(method: str, k: int, m: int, n: int, *, levels: int | None = No
         solves = 20_000
     counter = LPCounter()
     t0 = time.perf_counter()
-    state: dict[str, Any] = {"best": None, "structures": 0}
+    state: dict[str, Any] = {"best": None, "structures": 0, "visits": 0}
     goal = None if stop_at is None else 1.0 / stop_at
 
     def used() -> float:
-        """The share of the budget spent, in [0, 1]."""
+        """The share of the budget spent, in [0, 1]: LP solves plus one per structure visited
+        (a structure that needs no LP, or one seen before, still costs a unit, so the search
+        ends even where every structure is cheap)."""
         parts = []
         if solves is not None:
-            parts.append(counter.solves / solves)
+            parts.append((counter.solves + state["visits"]) / solves)
         if seconds is not None:
             parts.append((time.perf_counter() - t0) / seconds)
         return min(1.0, max(parts))
@@ -171,6 +173,7 @@ def exact_search(method: str, k: int, m: int, n: int, *, levels: int | None = No
 
     def evaluate(S: Structure, floor: float) -> Worst | None:
         state["structures"] += 1
+        state["visits"] += 1
         w = worst_weights(method, S, counter=counter, floor=floor)
         if w is not None and w.better_than(state["best"]):
             state["best"] = w
@@ -247,6 +250,7 @@ def _anneal_structures(space: Space, evaluate, state, used, done, seed: int) -> 
             cand = space.neighbour(cand, rng)
         if cand in seen:
             r = seen[cand]
+            state["visits"] += 1
         else:
             w = evaluate(space.of_chains(cand), 1.0 / min(1.0, cur_r + 3 * temp))
             r = ratio_of(w) if w is not None else min(1.0, cur_r + 3 * temp)

@@ -31,7 +31,7 @@ from functools import cached_property
 import numpy as np
 
 from mgc.errors import InvalidArgumentError
-from mgc.search.exact.structure import Structure
+from mgc.search.exact.structure import Structure, permute_mask
 
 __all__ = ["Space", "chain_options", "SYMMETRIES"]
 
@@ -77,16 +77,6 @@ def _candidate_permutations(k: int, m: int) -> Iterator[np.ndarray]:
                 for x in range(m):
                     new_of[j * m + x] = new_j * m + trajs[new_j][x]
             yield new_of
-
-
-def _map_mask(mask: int, new_of: np.ndarray) -> int:
-    out, c = 0, 0
-    while mask:
-        if mask & 1:
-            out |= 1 << int(new_of[c])
-        mask >>= 1
-        c += 1
-    return out
 
 
 class Space:
@@ -162,7 +152,7 @@ class Space:
         index = self._chain_index
         rows = []
         for new_of in _candidate_permutations(self.k, self.m):
-            rows.append([index[tuple(_map_mask(mk, new_of) for mk in chain)] for chain in self.chains])
+            rows.append([index[tuple(permute_mask(mk, new_of) for mk in chain)] for chain in self.chains])
         return np.array(rows, dtype=np.int64)
 
     def structure(self, chain_ids: tuple[int, ...]) -> Structure:

@@ -31,7 +31,7 @@ import numpy as np
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 
-__all__ = ["Structure", "popcount"]
+__all__ = ["Structure", "popcount", "permute_mask"]
 
 
 def popcount(masks: np.ndarray) -> np.ndarray:
@@ -186,7 +186,7 @@ class Structure:
             for x in order:
                 new_of[self.candidate(j, x)] = pos
                 pos += 1
-        targets = tuple(tuple(_permute_mask(m, new_of) for m in chain) for chain in self.targets)
+        targets = tuple(tuple(permute_mask(m, new_of) for m in chain) for chain in self.targets)
         return Structure(counts, targets), new_of
 
     def describe(self) -> list[list[list[str]]]:
@@ -198,7 +198,8 @@ class Structure:
         return out
 
 
-def _permute_mask(mask: int, new_of: np.ndarray) -> int:
+def permute_mask(mask: int, new_of: np.ndarray) -> int:
+    """The bitmask with bit c moved to bit new_of[c]."""
     out = 0
     c = 0
     while mask:

@@ -43,8 +43,7 @@ def solve_lp(cost: np.ndarray, rows: np.ndarray, row_lo: np.ndarray, row_hi: np.
 
     hs = load_highspy()
     counter.solves += 1
-    h = hs.Highs()
-    h.setOptionValue("output_flag", False)
+    h = _solver()
     inf = hs.kHighsInf
     rows = np.asarray(rows, dtype=np.float64).reshape(-1, cost.size)
     nz_r, nz_c = np.nonzero(rows.T)  # column-wise: (column, row) pairs sorted by column
@@ -62,6 +61,23 @@ def solve_lp(cost: np.ndarray, rows: np.ndarray, row_lo: np.ndarray, row_hi: np.
         return status, None, float("nan")
     sol = np.asarray(h.getSolution().col_value, dtype=np.float64)
     return status, sol, float(h.getInfo().objective_function_value)
+
+
+_SOLVER: list = []
+
+
+def _solver():
+    """One quiet HiGHS object per process, cleared before each model (saves its set-up)."""
+    from mgc.solvers.highs import load_highspy
+
+    if not _SOLVER:
+        h = load_highspy().Highs()
+        h.setOptionValue("output_flag", False)
+        _SOLVER.append(h)
+    h = _SOLVER[0]
+    h.clearModel()
+    h.clearSolver()
+    return h
 
 
 class System:

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from mgc.errors import InvalidArgumentError
-from mgc.search.exact.spaces import Space, _candidate_permutations, _map_mask, chain_options
+from mgc.search.exact.spaces import Space, _candidate_permutations, chain_options
+from mgc.search.exact.structure import permute_mask
 
 
 @pytest.mark.parametrize("K, r, count", [(4, 1, 15), (4, 2, 50), (4, None, 24), (3, 2, 12)])
@@ -29,7 +30,7 @@ def _orbits_by_brute_force(k, m, n, levels):
             continue
         reps += 1
         for new_of in _candidate_permutations(k, m):
-            seen.add(tuple(sorted(tuple(_map_mask(mk, new_of) for mk in c) for c in combo)))
+            seen.add(tuple(sorted(tuple(permute_mask(mk, new_of) for mk in c) for c in combo)))
     return reps
 
 
