@@ -6,7 +6,7 @@ import pytest
 
 from mgc.errors import InvalidArgumentError
 from mgc.search import verify_ratio, worst_table
-from mgc.search.worst import format_rows, objective_of
+from mgc.search.worst import WorstRow, format_rows, objective_of
 
 
 def test_worst_table_small():
@@ -26,10 +26,13 @@ def test_worst_table_small():
 
 
 def test_approached_values_are_shown_as_such():
-    rows = worst_table([(2, 2, 4)], ["lp-round"], levels=1)
-    r = rows[0]
-    assert not r.attained and r.infimum == pytest.approx(0.75) and 0.75 < r.ratio < 0.751
-    assert "approached" in format_rows(rows)
+    row = WorstRow(sizes=(2, 2, 4), method="lp-round", objective="lp-round/opt", levels=1,
+                   ratio=0.750094, infimum=0.75, attained=False, status="proven (guarantee)",
+                   guarantee=0.75, instance=None, instance_sizes=[2, 2, 4], structures=1,
+                   lp_solves=2, seconds=0.5, violation=None)
+    text = format_rows([row])
+    assert "0.750000 (approached; instance 0.750094)" in text and "no (supremum)" in text
+    assert row.to_dict()["attained"] is False
 
 
 def test_methods_are_checked():

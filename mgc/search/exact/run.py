@@ -213,7 +213,7 @@ def exact_search(method: str, k: int, m: int, n: int, *, levels: int | None = No
     best = state["best"]
     proof = None
     if exhaustive:
-        proof = "exhaustive (generic instances)" if kind == "lp-round" else "exhaustive"
+        proof = "exhaustive, generic instances" if kind == "lp-round" else "exhaustive"
     if goal is not None and best is not None and best.value >= goal * (1 - VALUE_TOL):
         proof = "guarantee"
     return ExactOutcome(method=method, sizes=(k, m, n), levels=levels, worst=best,
