@@ -140,9 +140,10 @@ def exact_search(method: str, k: int, m: int, n: int, *, levels: int | None = No
     """The worst ratio of ``method`` at sizes up to (k, m, n) (module docstring).
 
     ``solves`` / ``seconds``: the budget (LP solves plus one per structure visited / wall
-    time) for the exhaustive phases and the annealing together (an exhaustive phase cut short
-    is not exhaustive); default ``solves=20000``. ``stop_at``: a ratio at or below which nothing can be worse
-    (the method's guarantee). ``progress(lp_solves, best ratio)`` is called per structure.
+    time) for the exhaustive phases and the annealing together (an exhaustive phase cut short,
+    by the budget or by reaching ``stop_at``, is not exhaustive); default ``solves=20000``.
+    ``stop_at``: a ratio at or below which nothing can be worse (the method's guarantee).
+    ``progress(lp_solves, best ratio)`` is called per structure.
     """
     kind = kind_of(method)
     symmetry = symmetry_of(kind)
@@ -194,9 +195,7 @@ def exact_search(method: str, k: int, m: int, n: int, *, levels: int | None = No
         ts, before, complete = time.perf_counter(), state["structures"], True
         inexact = counter.inexact
         for S in sp:
-            if done():
-                break
-            if out_of_budget():
+            if done() or out_of_budget():
                 complete = False
                 break
             best = state["best"]
