@@ -31,25 +31,16 @@ def guarantee(method: str, n_robots: int) -> tuple[float, str] | None:
     """The proven lower bound on ``method / OPT`` (``OPT / method`` for a relaxation) with
     k = ``n_robots`` robots, and its source; None when mgc states none.
 
-    The single source of the search's guarantees: a value below it is a solver bug.
+    Read from the method registry (:attr:`mgc.solvers.Method.guarantee`), the one place a
+    method's guarantee is stated: a value below it is a solver bug.
     """
-    if method in ("greedy", "lazy-greedy"):
-        return 0.5, "Theorem 2: greedy >= OPT/2"
-    if method == "local-search":
-        return 0.5, "local search from greedy: >= f(greedy) >= OPT/2"
-    if method == "non-oblivious-local-search":
-        # Filmus and Ward's (1 - 1/e) holds at a local optimum of the potential only up to
-        # O(k tau) and only when no pass limit stops the search; 1/2 is what mgc states.
-        return 0.5, "non-oblivious local search: a local optimum of its potential is >= OPT/2"
-    k = max(1, int(n_robots))
-    if method in ("lp-round", "best"):
-        return 1.0 - (1.0 - 1.0 / k) ** k, ("LP rounding by conditional expectations: "
-                                             ">= (1 - (1 - 1/k)^k) LP >= (1 - 1/e) LP")
-    if method in ("lp", "lp-cvxpy"):
-        return 1.0 - (1.0 - 1.0 / k) ** k, "OPT >= (1 - (1 - 1/k)^k) LP (independent rounding)"
-    if method in ("ilp", "ilp-cvxpy", "brute-force"):
-        return 1.0, "an exact method"
-    return None
+    from mgc.solvers import method_info, methods
+
+    if method not in methods():
+        return None
+    g = method_info(method).guarantee
+    ratio = g.ratio(max(1, int(n_robots)))
+    return None if ratio is None else (ratio, g.statement)
 
 
 @dataclass(frozen=True)
