@@ -10,8 +10,8 @@ the objective, the bound, and the ratios to the **best known value** of that ins
 
 Known values come only from the solutions file named with ``solutions=`` (``mgc compare
 --solutions FILE``) or, without one, from the instance library of this mgc checkout
-(:data:`LIBRARY_SOLUTIONS`, ``instances/solutions.json`` beside the package, format
-``mgc-solutions``), and an instance is matched **only by its content hash**
+(``solutions.json`` of :func:`mgc.library.find_library`: ``$MGC_INSTANCES``,
+``instances/`` beside the package or in the current folder; format ``mgc-solutions``), and an instance is matched **only by its content hash**
 (:attr:`mgc.Instance.content_hash`): never by its file name or path, and never from a
 ``solutions.json`` that happens to lie in some folder above the instance (a planted file
 cannot rate a result). In an entry, ``"optimum": {"value", "tag", "bound"}`` gives the value,
@@ -37,6 +37,7 @@ from pathlib import Path
 from typing import Any
 
 from mgc.errors import FormatError, InvalidArgumentError
+from mgc.library import find_library
 
 __all__ = ["compare", "CompareReport", "load_solutions", "Solutions", "DEFAULT_STORE",
            "CONSISTENCY_RTOL"]
@@ -46,10 +47,6 @@ DEFAULT_STORE = os.path.join(".mgc", "studies.sqlite")
 
 #: Relative slack for the consistency checks (objective <= bound).
 CONSISTENCY_RTOL = 1e-7
-
-#: The instance library's solutions file of this checkout (used when none is named).
-LIBRARY_SOLUTIONS = Path(__file__).resolve().parents[2] / "instances" / "solutions.json"
-
 
 @dataclass
 class Solutions:
@@ -122,7 +119,8 @@ def load_solutions(path: str | os.PathLike[str]) -> Solutions:
 
 
 def _default_solutions() -> Solutions | None:
-    return load_solutions(LIBRARY_SOLUTIONS) if LIBRARY_SOLUTIONS.is_file() else None
+    folder = find_library()
+    return load_solutions(folder / "solutions.json") if folder is not None else None
 
 
 @dataclass
