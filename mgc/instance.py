@@ -569,15 +569,20 @@ class Instance:
         return csc
 
     @cached_property
+    def best_quality(self) -> np.ndarray:
+        """``(n_targets,)`` the largest quality any candidate gives each target (read-only)."""
+        best = np.zeros(self._n_targets)
+        np.maximum.at(best, self._indices, self._data)
+        return _frozen(best)
+
+    @cached_property
     def total_weight(self) -> float:
         """W = sum over targets of the largest quality any candidate gives it.
 
-        An upper bound on the value of every assignment, and the scale of the greedy tie
-        tolerance.
+        An upper bound on the value of every assignment: the scale that mgc's tolerances are
+        relative to.
         """
-        best = np.zeros(self._n_targets)
-        np.maximum.at(best, self._indices, self._data)
-        return float(best.sum())
+        return float(self.best_quality.sum())
 
     @cached_property
     def content_hash(self) -> str:

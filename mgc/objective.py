@@ -29,6 +29,7 @@ re-checked independently (:func:`dual_bound`).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -46,6 +47,12 @@ __all__ = [
     "marginal_gains",
     "robot_best_gains",
     "dual_bound",
+    "two_diff",
+    "gain_terms",
+    "compare_gains",
+    "sum_up",
+    "best_candidates",
+    "UNIT_ROUNDOFF",
 ]
 
 
@@ -116,12 +123,111 @@ def robot_best_gains(instance: Instance, gains: np.ndarray) -> np.ndarray:
     return np.maximum.reduceat(np.asarray(gains, dtype=np.float64), instance.offsets[:-1])
 
 
+#: The unit roundoff of float64 (half the distance from 1 to the next float).
+UNIT_ROUNDOFF = 2.0 ** -53
+
+
+# ---------------------------------------------------------------------------- exact sums
+def two_diff(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(s, e)`` with ``s = fl(a - b)`` and ``s + e == a - b`` exactly (Knuth's TwoSum).
+
+    Exact for all finite float64 inputs whose difference does not overflow (Knuth, TAOCP
+    vol. 2, 4.2.2; Ogita, Rump and Oishi, SIAM J. Sci. Comput. 26 (2005),
+    doi:10.1137/030601818), subnormals included.
+    """
+    a = np.asarray(a, dtype=np.float64)
+    nb = -np.asarray(b, dtype=np.float64)
+    s = a + nb
+    bb = s - a
+    e = (a - (s - bb)) + (nb - bb)
+    return s, e
+
+
+def gain_terms(instance: Instance, cov: np.ndarray, candidate: int) -> np.ndarray:
+    """Floats whose *exact* sum is ``gain(candidate | cov) = sum_i (q_ci - cov_i)^+``.
+
+    Each positive difference is split into its rounded value and its rounding error
+    (:func:`two_diff`), so ``math.fsum`` of the terms is the correctly rounded gain and
+    ``math.fsum`` of the terms of a minus those of b has the exact sign of
+    ``gain(a) - gain(b)`` (:func:`compare_gains`).
+    """
+    lo, hi = instance.indptr[candidate], instance.indptr[candidate + 1]
+    q = instance.data[lo:hi]
+    c = np.asarray(cov, dtype=np.float64)[instance.indices[lo:hi]]
+    above = q > c
+    s, e = two_diff(q[above], c[above])
+    return np.concatenate([s, e])
+
+
+def compare_gains(instance: Instance, cov: np.ndarray, a: int, b: int) -> int:
+    """The exact sign (-1, 0 or 1) of ``gain(a | cov) - gain(b | cov)`` on the float64 data.
+
+    >>> import mgc
+    >>> inst = mgc.Instance.from_covers([[{0: 0.1, 1: 0.2}, {2: 0.3}]], n_targets=3)
+    >>> 0.1 + 0.2 > 0.3, compare_gains(inst, np.zeros(3), 0, 1)  # the float data: 0.1+0.2 > 0.3
+    (True, 1)
+    """
+    terms = np.concatenate([gain_terms(instance, cov, a), -gain_terms(instance, cov, b)])
+    d = math.fsum(terms.tolist())
+    return (d > 0) - (d < 0)
+
+
+def sum_up(terms: Any) -> float:
+    """The smallest float64 >= the exact sum of ``terms`` (finite floats): ``math.fsum``
+    (correctly rounded, Shewchuk's algorithm) moved up one float when it rounded down."""
+    values = list(terms)
+    r = math.fsum(values)
+    values.append(-r)
+    return math.nextafter(r, math.inf) if math.fsum(values) > 0 else r
+
+
+def best_candidates(instance: Instance, cov: np.ndarray,
+                    gains: np.ndarray | None = None) -> np.ndarray:
+    """``(n_robots,)`` for each robot its candidate of largest *exact* gain given ``cov``
+    (the lowest index among exact ties).
+
+    Float gains (:func:`marginal_gains`, each within relative ``2.02 len u`` of the exact
+    gain of a row of ``len`` entries) select the contenders; the exact comparison
+    (:func:`compare_gains`) decides among them, so the choice never depends on rounding.
+    ``gains`` may pass the float gains already computed.
+    """
+    cov = np.asarray(cov, dtype=np.float64)
+    g = marginal_gains(instance, cov) if gains is None else np.asarray(gains, dtype=np.float64)
+    offsets = instance.offsets
+    err = 2.02 * UNIT_ROUNDOFF * np.diff(instance.indptr) * g
+    floor = np.maximum.reduceat(g - err, offsets[:-1])
+    contender = g + err >= floor[instance.robot_of]
+    first = np.maximum.reduceat(np.where(contender, -np.arange(g.size), -g.size),
+                                offsets[:-1])
+    best = -first
+    several = np.add.reduceat(contender.astype(np.int64), offsets[:-1]) > 1
+    for j in np.flatnonzero(several):
+        lo, hi = int(offsets[j]), int(offsets[j + 1])
+        champion = int(best[j])
+        for c in np.flatnonzero(contender[lo:hi]) + lo:
+            if c > champion and compare_gains(instance, cov, int(c), champion) > 0:
+                champion = int(c)
+        best[j] = champion
+    return best.astype(np.int64)
+
+
 def dual_bound(instance: Instance, w: Any) -> float:
     """B(w) = sum_i w_i + sum_j max_x sum_i (q_i(R_j(x)) - w_i)^+, an upper bound on OPT.
 
     Valid for every ``w >= 0`` (see the module docstring for the proof); negative entries are
     rejected. With ``w`` the coverage of a partial assignment this is the greedy
     certificate; with the LP's optimal duals it equals the LP bound.
+
+    Rounded up, never down: the value returned is the smallest float64 at or above the
+    exact B(w) of the float64 data and w, so it is a *proven* bound (not one "up to
+    rounding"), and exact whenever the exact value is a float. Each robot's best gain is
+    found exactly (float gains first, then an exact comparison of those within their
+    rounding error of the best, :func:`compare_gains`) and its terms summed exactly with the
+    w's (:func:`sum_up`). Time O(nnz) plus O(n) for the exact sum.
+
+    Entries of w above the target's largest quality are lowered to it first, which never
+    raises B (every ``(q - w_i)^+`` of that target is 0 either way), so B(w) is at most
+    ``W + sum_j max_x sum_i q_i(R_j(x))`` and finite for every instance mgc accepts.
 
     >>> import mgc
     >>> inst = mgc.Instance.from_covers([[{0: 1.5}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
@@ -131,9 +237,14 @@ def dual_bound(instance: Instance, w: Any) -> float:
     w = np.asarray(w, dtype=np.float64)
     if w.shape != (instance.n_targets,):
         raise InvalidArgumentError("w", w.shape, f"must have shape ({instance.n_targets},)")
-    bad = ~np.isfinite(w) | (w < 0)
+    bad = ~(w >= 0) | ~np.isfinite(w)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         raise InvalidArgumentError(f"w[{i}]", float(w[i]), "dual values must be finite and >= 0")
-    gains = marginal_gains(instance, w)
-    return float(w.sum() + robot_best_gains(instance, gains).sum())
+    w = np.minimum(w, instance.best_quality)
+    best = best_candidates(instance, w)
+    pos = row_positions(instance.indptr, best)
+    q, c = instance.data[pos], w[instance.indices[pos]]
+    above = q > c
+    terms, errors = two_diff(q[above], c[above])
+    return sum_up(np.concatenate([w[w > 0], terms, errors]).tolist())

@@ -27,11 +27,15 @@ The model is ``max cost^T v  s.t.  row_lower <= A v <= row_upper,  col_lower <= 
 col_upper``, v = (s, aux), with ``A`` sparse (CSC), built in one pass from the CSR data, and
 handed to a backend in one call.
 
-Units. Backends solve with the costs divided by :attr:`Formulation.scale` (the power of two
-nearest to the largest quality, so the division is exact and the solver sees qualities near
-1) and multiply the objective, the dual bound and the row duals back: the solver's absolute
-tolerances then act relative to the data, and a result does not depend on the units of the
-qualities.
+Units. Backends solve with the costs divided by :attr:`Formulation.scale`, the largest
+quality M (:func:`cost_scale`), and multiply the objective, the dual bound and the row duals
+back: the solver sees costs in [0, 1] (and sums of them), its absolute tolerances act
+relative to the data, and a result does not depend on the units of the qualities. Dividing
+by M itself (not by a power of two near it) makes the normalised costs *the same numbers*
+for every exact rescaling of the data -- ``c * q`` for a power of two c, or integer
+qualities times a short-mantissa c -- so a backend then follows the same path and returns
+the same assignment. Each normalised cost carries one rounding (relative 2^-53), which the
+backends account for when they map a bound back (:func:`mgc.solvers.highs.unscale_bound`).
 """
 
 from __future__ import annotations
@@ -75,7 +79,12 @@ class Formulation:
     cover_targets: np.ndarray
     aux_entry: np.ndarray  # assignment: the data position of each y; threshold: target of each z
     aux_level: np.ndarray  # threshold: the level l_a of each z (assignment: its quality)
-    scale: float = 1.0     # backends solve with cost / scale (a power of two; see the module)
+    scale: float = 1.0     # backends solve with cost / scale, the largest quality (see the module)
+
+    @property
+    def unit_cost(self) -> np.ndarray:
+        """``cost / scale``: the costs a backend is given (in [0, 1] for the qualities)."""
+        return self.cost / self.scale
 
     @property
     def n_vars(self) -> int:
@@ -217,9 +226,6 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
 
 
 def cost_scale(instance: Instance) -> float:
-    """The power of two nearest to the largest quality (1 without a positive one): the unit
-    the backends solve in."""
+    """The largest quality M (1 without a positive one): the unit the backends solve in."""
     top = float(instance.data.max()) if instance.nnz else 0.0
-    if not top > 0:
-        return 1.0
-    return float(2.0 ** round(np.log2(top)))
+    return top if top > 0 else 1.0

@@ -49,7 +49,10 @@ def lp_certificate(instance: Instance, form: Formulation,
     """The tighter of B(w) at w = (row duals of the coverage rows)^+ and at w = (-duals)^+.
 
     Backends differ in their sign convention for duals of a maximisation; both candidates
-    are valid bounds (every w >= 0 is), so taking the smaller is safe.
+    are valid bounds (every w >= 0 is), so taking the smaller is safe. Each w_i is capped at
+    target i's largest quality (which never raises B; see :func:`mgc.dual_bound`), and B(w)
+    is evaluated exactly and rounded up, so the bound holds whatever the LP solver's
+    tolerances were.
     """
     n = instance.n_targets
     d = np.asarray(row_duals)[form.cover_row_start: form.cover_row_start + form.n_shared]
@@ -57,6 +60,7 @@ def lp_certificate(instance: Instance, form: Formulation,
     for sign in (1.0, -1.0):
         w = np.zeros(n)
         w[form.cover_targets] = np.maximum(sign * d, 0.0)
+        w = np.minimum(np.nan_to_num(w, nan=0.0, posinf=np.inf), instance.best_quality)
         b = dual_bound(instance, w)
         if best is None or b < best[0]:
             best = (b, w)
