@@ -16,9 +16,14 @@ import numpy as np
 
 from mgc.errors import InvalidArgumentError, SolverError
 from mgc.solvers.formulation import Formulation
-from mgc.solvers.highs import DEFAULT_MIP_OPTIONS, BackendAnswer, load_highspy
+from mgc.solvers.highs import DEFAULT_MIP_OPTIONS, BackendAnswer, load_highspy, unscale_bound
 
-__all__ = ["solve_cvxpy", "CVXPY_STATUS"]
+__all__ = ["solve_cvxpy", "CVXPY_STATUS", "MIP_OPTIONS"]
+
+#: HiGHS options of a MIP through cvxpy. cvxpy reports HiGHS's objective but not its dual
+#: bound, so the bound is taken as the objective plus the gap HiGHS may stop at (see
+#: ``solve_cvxpy``); a gap 10x below mgc's 1e-9 keeps that bound within it.
+MIP_OPTIONS: dict[str, Any] = {**DEFAULT_MIP_OPTIONS, "mip_rel_gap": 1e-10}
 
 #: cvxpy status -> (finished, limit)
 CVXPY_STATUS: dict[str, tuple[bool, str | None]] = {
@@ -36,7 +41,42 @@ def solve_cvxpy(
     solver: str | None = None,
     options: dict[str, Any] | None = None,
 ) -> BackendAnswer:
-    """Solve ``form`` with cvxpy: HiGHS for the MIP, Clarabel for the LP by default."""
+    """Solve ``form`` with cvxpy: HiGHS for the MIP, Clarabel for the LP by default.
+
+    With a ``time_limit`` the solve runs in a child process that is killed at the limit
+    (plus :data:`mgc.solvers._deadline.GRACE`): cvxpy's compilation and Clarabel's set-up do
+    not look at the clock (40 s on the 6-robot ``lp-gap`` LP), so this is the only way to
+    keep the limit; the answer is then ``user_limit`` with no values. Without a limit it runs
+    here.
+    """
+    if time_limit is None:
+        return _solve_here(form, integer=integer, solver=solver, options=options)
+    from mgc.solvers._deadline import run_in_child
+
+    t0 = time.perf_counter()
+    at = time.monotonic() + float(time_limit)
+    answered, answer = run_in_child(
+        _solve_here, (form,), {"integer": integer, "solver": solver, "options": options,
+                               "deadline": at}, float(time_limit))
+    if answered:
+        return answer
+    waited = time.perf_counter() - t0
+    return BackendAnswer(
+        raw_status="user_limit", limit="time", finished=False, values=None, row_duals=None,
+        objective=None, dual_bound=None, build_seconds=0.0, solve_seconds=waited,
+        stats={"cvxpy_status": f"no answer {waited:.3g} s into a {time_limit:.3g} s limit; "
+                               "the backend process was stopped"})
+
+
+def _solve_here(
+    form: Formulation,
+    *,
+    integer: bool,
+    solver: str | None = None,
+    options: dict[str, Any] | None = None,
+    deadline: float | None = None,
+) -> BackendAnswer:
+    """The solve itself; ``deadline`` (``time.monotonic()``) gives the backend its limit."""
     try:
         import cvxpy as cp
     except ImportError as exc:  # pragma: no cover - it is a dependency
@@ -64,12 +104,13 @@ def solve_cvxpy(
     constraints += [v >= form.col_lower, v <= form.col_upper] if not integer else (
         [aux >= 0, aux <= 1] if n_aux else [])
     # Solved with cost / scale (see mgc.solvers.formulation); the numbers are mapped back below.
-    problem = cp.Problem(cp.Maximize((form.cost / form.scale) @ v), constraints)
+    problem = cp.Problem(cp.Maximize(form.unit_cost @ v), constraints)
     build = time.perf_counter() - t0
+    time_limit = None if deadline is None else max(1e-3, deadline - time.monotonic())
     opts: dict[str, Any] = {}
     if solver == "HIGHS":
         if integer:
-            opts.update(DEFAULT_MIP_OPTIONS)
+            opts.update(MIP_OPTIONS)
         if time_limit is not None:
             opts["time_limit"] = float(time_limit)
     elif solver == "CLARABEL" and time_limit is not None:
@@ -86,6 +127,8 @@ def solve_cvxpy(
         if not options:  # pragma: no cover - mgc's own settings are accepted
             raise SolverError(f"cvxpy/{solver} failed: {exc}") from None
         raise InvalidArgumentError("options", options, f"{solver} rejects them: {exc}") from None
+    except Exception as exc:  # noqa: BLE001 - any other failure inside cvxpy is the backend's
+        raise SolverError(f"cvxpy/{solver} failed: {type(exc).__name__}: {exc}") from None
     solve = time.perf_counter() - t1
     status = str(problem.status)
     if status not in CVXPY_STATUS:
@@ -105,8 +148,21 @@ def solve_cvxpy(
     compile_time = getattr(problem, "compilation_time", None)
     if compile_time is not None:
         stats["cvxpy_compile_seconds"] = compile_time
+    dual_bound = None
+    if finished and problem.value is not None:
+        if integer:
+            # cvxpy exposes no MIP dual bound; HiGHS stopped at its relative and absolute
+            # gaps, so its bound is at most this much above its objective.
+            rel = float(opts.get("mip_rel_gap", 0.0))
+            gap = float(opts.get("mip_abs_gap", 0.0))
+            unit = max(float(problem.value), 0.0)
+            dual_bound = unscale_bound(form, unit + max(2.0 * rel * unit, gap))
+            stats["dual_bound_from"] = ("HiGHS's objective plus its gap tolerances (cvxpy "
+                                        "reports no MIP dual bound)")
+        else:
+            dual_bound = objective
     return BackendAnswer(
         raw_status=status, limit=limit, finished=finished, values=values, row_duals=row_duals,
-        objective=objective, dual_bound=objective if (finished and not integer) else None,
-        build_seconds=build, solve_seconds=solve, stats=stats,
+        objective=objective, dual_bound=dual_bound, build_seconds=build, solve_seconds=solve,
+        stats=stats,
     )

@@ -19,7 +19,8 @@ import numpy as np
 from mgc.errors import InvalidArgumentError, SolverError
 from mgc.solvers.formulation import Formulation
 
-__all__ = ["load_highspy", "check_options", "BackendAnswer", "solve_highs", "LIMITS", "DEFAULT_MIP_OPTIONS"]
+__all__ = ["load_highspy", "check_options", "BackendAnswer", "solve_highs", "LIMITS",
+           "DEFAULT_MIP_OPTIONS", "unscale_bound", "UNIT_ROUNDOFF"]
 
 #: HiGHS model status name -> the limit it means (None: finished).
 LIMITS: dict[str, str | None] = {
@@ -103,13 +104,47 @@ def check_options(options: dict[str, Any] | None, *, field: str = "options") -> 
     h = highspy.Highs()
     h.setOptionValue("output_flag", False)
     for name, value in options.items():
+        if name == "time_limit":
+            raise _time_limit_option(field, value)
         if h.setOptionValue(name, value) != highspy.HighsStatus.kOk:
             raise _rejected(field, name, value)
+
+
+def _time_limit_option(field: str, value: Any) -> InvalidArgumentError:
+    return InvalidArgumentError(f"{field}['time_limit']", value,
+                                "give the limit as the method's time_limit, which mgc keeps")
 
 
 def _rejected(field: str, name: str, value: Any) -> InvalidArgumentError:
     return InvalidArgumentError(f"{field}[{name!r}]", value,
                                 "HiGHS rejects this option or value (see the HiGHS options list)")
+
+
+#: The unit roundoff of float64.
+UNIT_ROUNDOFF = 2.0 ** -53
+
+
+def unscale_bound(form: Formulation, value: float) -> float:
+    """A bound on the backend's (normalised) model mapped back to a bound on the original.
+
+    The backend maximised ``u^T v`` with ``u = fl(cost / scale)`` (and, in the threshold
+    formulation, ``cost`` itself the rounded level widths): each ``u_j`` is within relative
+    2^-53 of ``cost_j / scale`` (twice), or below 2^-1074 when it underflowed, and
+    ``0 <= v <= 1``. So ``max cost^T v <= scale * (1 + 4u) * max u^T v + n * 2^-1074 *
+    scale``; the product is rounded up. This accounts for mgc's own rounding only: the
+    backend's number is taken as a bound on *its* model (see :mod:`mgc.solvers.ilp`).
+    """
+    if not math.isfinite(value):
+        return value
+    scale = form.scale
+    b = max(value, 0.0) * scale * (1.0 + 8 * UNIT_ROUNDOFF)
+    b += form.n_vars * 2.0 ** -1074 * max(scale, 1.0)
+    return math.nextafter(b, math.inf)
+
+
+def _highs_run(h):
+    """``h.run()``, made a plain callable for :func:`mgc.solvers._deadline.run_in_thread`."""
+    return h.run()
 
 
 def solve_highs(
@@ -126,18 +161,27 @@ def solve_highs(
     ``options`` are passed to ``Highs.setOptionValue`` after mgc's defaults, so they override
     them; an option HiGHS rejects is the caller's error (:class:`InvalidArgumentError` naming
     it), one of mgc's own a :class:`SolverError`.
+
+    ``time_limit`` counts from the call (the model's hand-over included). HiGHS gets what
+    is left; when it does not answer by the limit plus :data:`mgc.solvers._deadline.GRACE`
+    (one HiGHS iteration can take longer than a short limit), the answer is ``kTimeLimit``
+    with no values, and HiGHS stops on its own at its next check (see
+    :mod:`mgc.solvers._deadline`).
     """
+    from mgc.solvers._deadline import Deadline, run_in_thread
+
     highspy = load_highspy()
+    deadline = Deadline(time_limit)
     t0 = time.perf_counter()
     h = highspy.Highs()
     h.setOptionValue("output_flag", False)
     own: dict[str, Any] = dict(DEFAULT_MIP_OPTIONS) if integer else {}
-    if time_limit is not None:
-        own["time_limit"] = float(time_limit)
     for name, value in own.items():
         if h.setOptionValue(name, value) != highspy.HighsStatus.kOk:
             raise SolverError(f"HiGHS rejected mgc's option {name} = {value!r}")
     for name, value in (options or {}).items():
+        if name == "time_limit":
+            raise _time_limit_option("options", value)
         if h.setOptionValue(name, value) != highspy.HighsStatus.kOk:
             raise _rejected("options", name, value)
     A = form.A
@@ -146,7 +190,7 @@ def solve_highs(
     status = h.passModel(
         form.n_vars, form.n_rows, int(A.nnz), int(highspy.MatrixFormat.kColwise.value),
         int(highspy.ObjSense.kMaximize.value), 0.0,
-        form.cost / form.scale, form.col_lower, form.col_upper,
+        form.unit_cost, form.col_lower, form.col_upper,
         np.where(np.isinf(form.row_lower), -highspy.kHighsInf, form.row_lower),
         np.where(np.isinf(form.row_upper), highspy.kHighsInf, form.row_upper),
         A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
@@ -160,9 +204,17 @@ def solve_highs(
         sol.value_valid = True
         h.setSolution(sol)
     build = time.perf_counter() - t0
+    left = deadline.left()
+    if left is not None and left <= 0:
+        return _out_of_time(build, "no time left after the model was built")
+    if left is not None:
+        h.setOptionValue("time_limit", float(left))
     t1 = time.perf_counter()
-    run = h.run()
+    answered, run = run_in_thread(lambda: _highs_run(h), left, name="mgc-highs")
     solve = time.perf_counter() - t1
+    if not answered:
+        return _out_of_time(build, f"HiGHS had not answered {solve:.3g} s into a "
+                                   f"{left:.3g} s limit; stopped waiting", solve)
     if run == highspy.HighsStatus.kError and h.getModelStatus() not in (
         highspy.HighsModelStatus.kTimeLimit, highspy.HighsModelStatus.kInterrupt,
     ):
@@ -179,14 +231,15 @@ def solve_highs(
     row_duals = (scale * np.asarray(sol.row_dual, dtype=np.float64)
                  if (not integer and sol.dual_valid) else None)
     objective = scale * float(info.objective_function_value) if values is not None else None
+    stats: dict[str, Any] = {}
     if integer:
-        bound = scale * float(info.mip_dual_bound)
-        dual_bound = bound if math.isfinite(bound) else None
+        raw_bound = float(info.mip_dual_bound)
+        dual_bound = unscale_bound(form, raw_bound) if math.isfinite(raw_bound) else None
         stats = {"nodes": int(info.mip_node_count), "mip_gap_highs": float(info.mip_gap)
-                 if math.isfinite(info.mip_gap) else None}
+                 if math.isfinite(info.mip_gap) else None,
+                 "highs_dual_bound_normalised": raw_bound if math.isfinite(raw_bound) else None}
     else:
         dual_bound = objective if raw == "kOptimal" else None
-        stats = {}
     stats["simplex_iterations"] = int(info.simplex_iteration_count)
     stats["highs_message"] = h.modelStatusToString(model_status)
     if raw not in LIMITS:
@@ -196,3 +249,10 @@ def solve_highs(
         row_duals=row_duals, objective=objective, dual_bound=dual_bound,
         build_seconds=build, solve_seconds=solve, stats=stats,
     )
+
+
+def _out_of_time(build: float, message: str, solve: float = 0.0) -> BackendAnswer:
+    """The answer of a solve the time limit ended before HiGHS answered."""
+    return BackendAnswer(raw_status="kTimeLimit", limit="time", finished=False, values=None,
+                         row_duals=None, objective=None, dual_bound=None, build_seconds=build,
+                         solve_seconds=solve, stats={"highs_message": message})

@@ -1,0 +1,199 @@
+"""Keeping a time limit when a backend cannot: run it aside and stop waiting at the limit.
+
+HiGHS checks its ``time_limit`` between iterations, and one iteration can outlast a short
+limit: on the 6-robot ``lp-gap`` instance (280,000 columns) interior point spends about 1 s
+before its first iteration and the dual simplex about as long in its set-up, so a 0.1 s limit
+used to end 1-2 s late; Clarabel (through cvxpy) checks its limit only once its set-up is
+done, 40 s on the same LP. So mgc
+
+* runs HiGHS in a thread (its ``run`` releases the GIL) and waits for it until the limit plus
+  :data:`GRACE`; past that it returns without the backend's answer (the caller reports the
+  time limit) and lets the thread end at HiGHS's own limit, which is already past, at its
+  next check (:func:`run_in_thread`; the process waits for such a thread when it exits);
+* runs cvxpy in a worker process (``python -m mgc.solvers._worker``, started once, with
+  cvxpy imported) and kills it at the limit plus :data:`GRACE` (:func:`run_in_child`); the
+  next call starts a new one. A process is used, not a thread, because cvxpy's compilation
+  holds the GIL and Clarabel's set-up cannot be interrupted.
+
+Without a time limit both run in the calling thread, as before.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+__all__ = ["GRACE", "run_in_thread", "run_in_child", "prepare_child", "Deadline"]
+
+#: Seconds past a backend's time limit that mgc waits for its answer before giving up on it.
+GRACE = 0.05
+
+_ABANDONED: list[threading.Thread] = []
+
+
+class Deadline:
+    """A point in time (``time.monotonic``) a computation must end by; None: no limit."""
+
+    __slots__ = ("at",)
+
+    def __init__(self, seconds: float | None, *, start: float | None = None) -> None:
+        now = time.monotonic() if start is None else start
+        self.at = None if seconds is None else now + float(seconds)
+
+    def left(self) -> float | None:
+        """Seconds left (may be <= 0), or None without a limit."""
+        return None if self.at is None else self.at - time.monotonic()
+
+    def expired(self, margin: float = 0.0) -> bool:
+        left = self.left()
+        return left is not None and left <= margin
+
+
+def abandoned_threads() -> int:
+    """How many backend threads mgc stopped waiting for are still running."""
+    _ABANDONED[:] = [t for t in _ABANDONED if t.is_alive()]
+    return len(_ABANDONED)
+
+
+def run_in_thread(work: Callable[[], Any], seconds: float | None, *,
+                  name: str = "mgc-backend") -> tuple[bool, Any]:
+    """``(True, work())``, or ``(False, None)`` when ``work`` is still running ``seconds +
+    GRACE`` seconds after it started (it is left to finish on its own; see the module).
+
+    ``work`` must stop by itself soon after ``seconds`` (a backend given that time limit).
+    An exception raised by ``work`` in time is raised here.
+    """
+    if seconds is None:
+        return True, work()
+    abandoned_threads()
+    box: dict[str, Any] = {}
+
+    def target() -> None:
+        try:
+            box["value"] = work()
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller below
+            box["error"] = exc
+
+    thread = threading.Thread(target=target, name=name, daemon=False)
+    thread.start()
+    thread.join(max(0.0, seconds) + GRACE)
+    if thread.is_alive():
+        _ABANDONED.append(thread)
+        return False, None
+    if "error" in box:
+        raise box["error"]
+    return True, box["value"]
+
+
+# ---------------------------------------------------------------------------- processes
+class _Worker:
+    """One ``python -m mgc.solvers._worker`` process, started once and reused."""
+
+    def __init__(self) -> None:
+        import subprocess
+        import sys
+        from pathlib import Path
+
+        import mgc
+
+        root = str(Path(mgc.__file__).resolve().parents[1])
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "mgc.solvers._worker"], stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE, env=env, close_fds=True)
+
+    def alive(self) -> bool:
+        return self.process.poll() is None
+
+    def kill(self) -> None:
+        if self.alive():
+            self.process.kill()
+        self.process.wait()
+        for stream in (self.process.stdin, self.process.stdout):
+            if stream is not None:
+                stream.close()
+
+
+_WORKER: _Worker | None = None
+_WORKER_LOCK = threading.Lock()
+
+
+def _worker() -> _Worker:
+    global _WORKER
+    if _WORKER is None or not _WORKER.alive():
+        import atexit
+
+        if _WORKER is None:
+            atexit.register(_stop_worker)
+        _WORKER = _Worker()
+    return _WORKER
+
+
+def _stop_worker() -> None:
+    global _WORKER
+    if _WORKER is not None:
+        _WORKER.kill()
+        _WORKER = None
+
+
+def _restart_worker() -> None:
+    global _WORKER
+    _stop_worker()
+    _WORKER = _Worker()
+
+
+def prepare_child() -> None:
+    """Start the worker process (which imports cvxpy) now, so that a time-limited solve does
+    not spend its limit on that (called before the clock of a solve starts)."""
+    with _WORKER_LOCK:
+        _worker()
+
+
+def run_in_child(function: Callable[..., Any], args: tuple, kwargs: dict[str, Any],
+                 seconds: float) -> tuple[bool, Any]:
+    """``(True, function(*args, **kwargs))`` computed in the worker process, or ``(False,
+    None)`` when it has not answered ``seconds + GRACE`` seconds from now (the worker is then
+    killed; the next call starts a new one). An exception raised there is raised here.
+
+    ``function`` must be a module-level function (it is named, not pickled, in the request).
+    """
+    import select
+
+    from mgc.errors import SolverError
+    from mgc.solvers._worker import read_message, write_message
+
+    end = time.monotonic() + max(0.0, seconds) + GRACE
+    with _WORKER_LOCK:
+        worker = _worker()
+        stdin, stdout = worker.process.stdin, worker.process.stdout
+        assert stdin is not None and stdout is not None
+        failed: list[BaseException] = []
+
+        def send() -> None:  # a large request blocks until the worker reads it
+            try:
+                write_message(stdin, (function.__module__, function.__name__, args, kwargs))
+            except (BrokenPipeError, OSError, ValueError) as exc:
+                failed.append(exc)
+
+        writer = threading.Thread(target=send, name="mgc-worker-request", daemon=True)
+        writer.start()
+        ready, _, _ = select.select([stdout], [], [], max(0.0, end - time.monotonic()))
+        if not ready:
+            _restart_worker()  # the next call finds a fresh worker (already importing)
+            writer.join()
+            return False, None
+        answer = read_message(stdout)
+        writer.join()
+        if answer is None:
+            code = worker.process.poll()
+            _stop_worker()
+            raise SolverError(f"the backend worker process ended without an answer "
+                              f"(exit code {code}{'; ' + str(failed[0]) if failed else ''})")
+    kind, value = answer  # type: ignore[misc]
+    if kind == "error":
+        raise value
+    return True, value

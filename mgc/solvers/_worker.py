@@ -1,0 +1,62 @@
+"""The backend worker process: ``python -m mgc.solvers._worker`` (see :mod:`mgc.solvers._deadline`).
+
+It imports cvxpy once, then answers requests on its standard input until it closes: each
+request is a length-prefixed pickle ``(module, function, args, kwargs)``, each answer a
+length-prefixed pickle ``("ok", value)`` or ``("error", exception)``. File descriptor 1 is
+pointed at /dev/null (HiGHS prints a banner there); the answers go to a copy of it.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import pickle
+import struct
+import sys
+
+_HEADER = struct.Struct("<Q")
+
+
+def read_message(stream) -> object | None:
+    """One length-prefixed pickle from ``stream`` (None at end of file)."""
+    head = stream.read(_HEADER.size)
+    if len(head) < _HEADER.size:
+        return None
+    (size,) = _HEADER.unpack(head)
+    body = stream.read(size)
+    if len(body) < size:
+        return None
+    return pickle.loads(body)
+
+
+def write_message(stream, message: object) -> None:
+    body = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
+    stream.write(_HEADER.pack(len(body)) + body)
+    stream.flush()
+
+
+def main() -> int:  # pragma: no cover - runs in the worker process
+    answers = os.fdopen(os.dup(1), "wb")
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    requests = sys.stdin.buffer
+    for name in ("mgc.solvers.cvxpy_backend", "cvxpy"):
+        importlib.import_module(name)
+    while True:
+        request = read_message(requests)
+        if request is None:
+            return 0
+        module, function, args, kwargs = request  # type: ignore[misc]
+        try:
+            value = getattr(importlib.import_module(module), function)(*args, **kwargs)
+            answer: tuple[str, object] = ("ok", value)
+        except BaseException as exc:  # noqa: BLE001 - sent to the parent
+            answer = ("error", exc)
+        try:
+            write_message(answers, answer)
+        except Exception as exc:  # noqa: BLE001 - an answer that does not pickle
+            write_message(answers, ("error", RuntimeError(f"{type(exc).__name__}: {exc}")))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
