@@ -113,8 +113,8 @@ def test_optimal_with_a_gap_fails(inst):
 
 def test_ilp_bound_without_certificate(inst):
     """The ILP's bound has no B(w) certificate (it is below the LP); enumeration proves it."""
-    r = mgc.solve(inst, method="ilp")
-    assert r.certificate is None
+    r = mgc.solve(inst, method="ilp", fixing=False)
+    assert r.certificate is None and r.stats["bound_from"] == "branch-and-bound"
     assert verify(inst, r).ok
     unproven = verify(inst, r, lp=False, enumerate_limit=0)
     assert unproven.ok and "bound proven" in names(unproven, None)
@@ -169,7 +169,7 @@ def test_cli(tmp_path, inst, honest, capsys):
     assert "FAIL" in capsys.readouterr().out
 
     ilp = tmp_path / "ilp.json"
-    save_result(mgc.solve(inst, method="ilp"), ilp)
+    save_result(mgc.solve(inst, method="ilp", fixing=False), ilp)
     assert main(["verify", str(ilp), str(inst_path), "--no-lp", "--enumerate", "0"]) == 0
     assert main(["verify", str(ilp), str(inst_path), "--no-lp", "--enumerate", "0",
                  "--strict"]) == 1

@@ -20,12 +20,38 @@
     Restricted instances are :class:`Restriction` objects that map assignments to the
     restricted instance and back themselves (cvxpy's ``Reduction.apply`` / ``invert`` is the
     model). Status ``optimal`` means proven to a relative gap ``(bound - objective) /
-    max(|objective|, |bound|) <= 1e-9``; at a limit the result is ``feasible`` with the incumbent (never
-    worse than greedy's), the best bound and the limit named; a backend that finishes
-    without closing the gap (a numerical disagreement) gives ``approximate`` and says so.
+    max(|objective|, |bound|) <= 1e-9``; at a limit the result is ``feasible`` with the
+    incumbent (never worse than greedy's), the best bound and the limit named; a backend
+    that finishes without closing the gap (a numerical disagreement) gives ``approximate``
+    and says so.
 ``ilp-cvxpy``
     The whole model through cvxpy (HiGHS), no reductions and no MIP start: an independent
     path to the same optimum.
+
+Bounds and what proves them
+---------------------------
+The bound reported is the smallest of those collected, and ``stats["bound_from"]`` names it:
+
+``greedy``
+    greedy's bound: B(w) at a greedy prefix or 2 f(G), rigorous (:mod:`mgc.solvers.greedy`);
+``lp``
+    B(w) at the LP duals, evaluated exactly and rounded up by :func:`mgc.dual_bound`:
+    rigorous whatever the LP solver's tolerances (the certificate w is carried);
+``branch-and-bound``
+    HiGHS's MIP dual bound, mapped back from the normalised model and rounded up
+    (:func:`~mgc.solvers.highs.unscale_bound`). It is proven *to HiGHS's tolerances*: it is
+    the best LP bound of the open nodes, each LP solved to a dual feasibility tolerance
+    delta = 1e-7 on the normalised costs, so the rigorous worst-case slack is delta per
+    column (delta * n_vars * M, about 1e-3 M for 10,000 columns), far above the 1e-9 gap;
+    closing it needs exact rational arithmetic in the tree (Cook, Koch, Steffy and Wolter,
+    "A hybrid branch-and-bound approach for exact rational mixed-integer programming",
+    Math. Prog. Comp. 5 (2013), doi:10.1007/s12532-013-0055-6), which HiGHS does not do.
+    So mgc does not pretend: ``stats["bound_certified"]`` is False for such a bound, and
+    ``mgc verify`` proves an optimum resting on it only by an exact re-solve it runs
+    itself with another formulation (:mod:`mgc.verify`). A dual bound *below the value of a
+    feasible assignment* by more than 1e-9 relative to the data is a solver failure: the
+    MIP is solved again with tighter tolerances, and a bound still wrong is discarded
+    (the message says so and the certified bounds remain) -- never silently clamped.
 """
 
 from __future__ import annotations
@@ -41,7 +67,8 @@ from mgc.objective import evaluate, marginal_gains, robot_best_gains
 from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
 from mgc.solvers.formulation import KINDS, Formulation, build
 from mgc.solvers.greedy import greedy
-from mgc.solvers.highs import BackendAnswer, check_options
+from mgc.errors import SolverError
+from mgc.solvers.highs import UNIT_ROUNDOFF, BackendAnswer, check_options
 from mgc.solvers.lp import backend, choose_lp_options, relaxation
 from mgc.solvers.registry import Guarantee, Method, one
 from mgc.validation import check_choice
@@ -104,6 +131,25 @@ class _MipAnswer:
     notes: list[str]
 
 
+#: Below this many seconds left, a time-limited pipeline skips its remaining backend steps.
+MIN_STEP_SECONDS = 0.01
+
+#: Tolerances of the second MIP solve when the first one's dual bound contradicts a feasible
+#: assignment (see :func:`_final_mip`).
+TIGHT_MIP_OPTIONS: dict[str, Any] = {
+    "mip_feasibility_tolerance": 1e-9, "primal_feasibility_tolerance": 1e-9,
+    "dual_feasibility_tolerance": 1e-9, "mip_rel_gap": 1e-10,
+}
+
+
+def _rounding_slack(instance: Instance, value: float) -> float:
+    """A bound on the rounding error of a value of B(w) or of a gain computed in float64 from
+    this instance's data: each is a sum of at most ``nnz + n + k`` nonnegative terms, each
+    with one rounding, so the error is below ``2 (nnz + n + k) u |value|`` (u = 2^-53)."""
+    terms = instance.nnz + instance.n_targets + instance.n_robots + 2
+    return 2.0 * terms * UNIT_ROUNDOFF * abs(value)
+
+
 @dataclass
 class _Run:
     """The state the pipeline's steps share."""
@@ -117,18 +163,28 @@ class _Run:
     seed: Result | None = None
     best: np.ndarray | None = None
     best_value: float = -np.inf
-    upper: list[float] = field(default_factory=list)     # proven upper bounds on OPT
+    upper: dict[str, float] = field(default_factory=dict)   # proven upper bounds on OPT
     phases: dict[str, Any] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
     lp: Result | None = None
     work: Restriction | None = None                      # what the final MIP solves
     excluded_bound: float = -np.inf                      # best bound of a removed candidate
     mip: _MipAnswer | None = None
+    out_of_time: bool = False                            # a step was skipped for time
 
     def remaining(self, share: float = 1.0) -> float | None:
+        """``share`` of the seconds left (None without a limit; may be <= 0)."""
         if self.time_limit is None:
             return None
-        return max(1e-3, share * (self.time_limit - (time.perf_counter() - self.t0)))
+        return share * (self.time_limit - (time.perf_counter() - self.t0))
+
+    def has_time(self) -> bool:
+        """Is there time for another backend step? (Records it when there is not.)"""
+        left = self.remaining()
+        if left is not None and left < MIN_STEP_SECONDS:
+            self.out_of_time = True
+            return False
+        return True
 
     def offer(self, assignment: np.ndarray | None) -> None:
         """Keep ``assignment`` (original indices) if it beats the incumbent."""
@@ -138,13 +194,21 @@ class _Run:
         if v > self.best_value:
             self.best, self.best_value = assignment, v
 
+    def bound(self) -> tuple[float, str]:
+        """The smallest proven bound and where it comes from."""
+        source = min(self.upper, key=self.upper.__getitem__)
+        return self.upper[source], source
+
     def gap(self) -> float:
-        return relative_gap(self.best_value, min(self.upper))  # type: ignore[return-value]
+        return relative_gap(self.best_value, self.bound()[0])  # type: ignore[return-value]
 
 
 def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
-         start: np.ndarray | None) -> _MipAnswer:
-    """One MIP solve of ``restriction.instance``; ``start`` and the answer in original indices."""
+         start: np.ndarray | None, options: dict[str, Any] | None = None) -> _MipAnswer:
+    """One MIP solve of ``restriction.instance``; ``start`` and the answer in original indices.
+
+    ``options`` (HiGHS options) are applied over the run's own.
+    """
     t0 = time.perf_counter()
 
     def left() -> float | None:  # of this solve's time_limit, counting the model's build
@@ -153,7 +217,8 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
     sub = restriction.instance
     form = build(sub, run.formulation)
     solve = backend(run.backend)
-    kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": run.options}
+    merged = {**(run.options or {}), **(options or {})} or None
+    kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": merged}
     if start is not None:
         kwargs["start"] = form.point_from(sub, restriction.forward(start))
     ans: BackendAnswer = solve(form, **kwargs)
@@ -187,18 +252,21 @@ def _greedy_seed(run: _Run) -> None:
     """Greedy's assignment is the first incumbent, its bound the first upper bound."""
     run.seed = greedy(run.instance)
     run.best, run.best_value = np.asarray(run.seed.assignment), run.seed.objective
-    run.upper.append(run.seed.bound)
+    run.upper["greedy"] = run.seed.bound
     run.phases["greedy_seconds"] = run.seed.seconds
 
 
 def _lp_bound(run: _Run) -> bool:
     """The LP relaxation with half the time left; True when it gave a certified bound."""
-    run.lp = relaxation(run.instance, "highs", time_limit=run.remaining(0.5),
+    if not run.has_time():
+        return False
+    left = run.remaining(0.5)
+    run.lp = relaxation(run.instance, "highs", time_limit=left,
                         options=choose_lp_options(run.instance))
     run.phases["lp_seconds"] = run.lp.seconds
     if run.lp.bound is None:
         return False
-    run.upper.append(run.lp.bound)
+    run.upper["lp"] = run.lp.bound
     return True
 
 
@@ -206,7 +274,7 @@ def _support_incumbent(run: _Run) -> None:
     """The MIP over the candidates in the LP's support, with a quarter of the time left."""
     assert run.lp is not None
     support = np.asarray(run.lp.stats["s"]) > SUPPORT_THRESHOLD
-    if support.sum() >= run.instance.n_candidates:
+    if support.sum() >= run.instance.n_candidates or not run.has_time():
         return
     restriction = Restriction.apply(run.instance, support)
     t1 = time.perf_counter()
@@ -221,46 +289,101 @@ def _lagrangian_fixing(run: _Run) -> None:
 
     Forcing candidate c on robot j costs at most ``max_x gain_j(x | w) - gain(c | w)`` of the
     bound B(w); a candidate whose bound falls below the incumbent is in no better assignment.
+    The comparison allows for the rounding of the float64 gains (:func:`_rounding_slack`),
+    so a candidate is removed only when its exact bound is below the incumbent.
     """
     assert run.lp is not None and run.lp.bound is not None and run.best is not None
     inst = run.instance
     gains = marginal_gains(inst, run.lp.certificate)
     cand_bound = run.lp.bound - (robot_best_gains(inst, gains)[inst.robot_of] - gains)
-    keep = cand_bound >= run.best_value - 1e-12 * abs(run.best_value)
+    slack = _rounding_slack(inst, run.lp.bound)
+    keep = cand_bound + slack >= run.best_value
     keep[inst.candidates_of(run.best)] = True
     if (~keep).any():
-        run.excluded_bound = float(cand_bound[~keep].max())
+        run.excluded_bound = float(cand_bound[~keep].max()) + slack
         run.work = Restriction.apply(inst, keep)
     run.phases["kept_candidates"] = int(keep.sum())
 
 
+def _mip_bound(run: _Run, mip: _MipAnswer) -> float | None:
+    """The bound a finished or stopped MIP proves: its dual bound over the candidates it
+    kept, or the best bound of a removed one (None: no bound)."""
+    ans = mip.answer
+    if ans.dual_bound is None:
+        return None
+    return max(ans.dual_bound, run.excluded_bound)
+
+
 def _final_mip(run: _Run, warm_start: bool) -> None:
-    """The MIP over the candidates left, seeded with the incumbent when the backend takes it."""
+    """The MIP over the candidates left, seeded with the incumbent when the backend takes it.
+
+    Its dual bound is HiGHS's (mapped back and rounded up by
+    :func:`~mgc.solvers.highs.unscale_bound`): a bound on OPT to HiGHS's tolerances (see
+    :func:`ilp`). It must not fall below the value of a feasible assignment: when it does by
+    more than :data:`~mgc.result.OPTIMALITY_TOLERANCE` relative to the data, that is a
+    solver failure -- the MIP is solved again with tighter tolerances
+    (:data:`TIGHT_MIP_OPTIONS`), and if that bound is wrong too it is discarded (the result
+    keeps the certified bounds and says so). A deficit within the tolerance is HiGHS's gap
+    tolerance: the bound is raised to the incumbent and the deficit recorded.
+    """
     if run.gap() <= OPTIMALITY_TOLERANCE:
         run.notes.append("the incumbent meets the LP bound: no branch and bound needed")
+        return
+    if not run.has_time():
         return
     work = run.work or Restriction.identity(run.instance)
     start = run.best if warm_start and run.backend == "highs" else None
     t1 = time.perf_counter()
     run.mip = _mip(run, work, time_limit=run.remaining(), start=start)
-    run.phases["mip_seconds"] = time.perf_counter() - t1
     run.notes += run.mip.notes
     run.offer(run.mip.assignment)
-    ans = run.mip.answer
-    mip_bound = ans.dual_bound
-    if ans.finished and mip_bound is None and run.backend == "cvxpy" and ans.objective is not None:
-        # cvxpy exposes no MIP dual bound; HiGHS was run to the 1e-9 relative gap.
-        mip_bound = ans.objective
-        run.notes.append("cvxpy reports no MIP dual bound: bound = HiGHS's objective, proven "
-                         "by HiGHS to mip_rel_gap 1e-9")
-    if mip_bound is not None:
-        run.upper.append(max(mip_bound, run.excluded_bound))
+    bound = _mip_bound(run, run.mip)
+    tolerance = OPTIMALITY_TOLERANCE * max(abs(run.best_value), run.mip.form.scale)
+    if bound is not None and bound < run.best_value - tolerance:
+        first = bound
+        run.phases["discarded_mip_bound"] = first
+        retried = False
+        if run.has_time():
+            retried = True
+            again = _mip(run, work, time_limit=run.remaining(),
+                         start=run.best if run.backend == "highs" else None,
+                         options=TIGHT_MIP_OPTIONS)
+            run.offer(again.assignment)
+            bound = _mip_bound(run, again)
+            if bound is not None and bound >= run.best_value - tolerance:
+                run.mip = again
+        if bound is None or bound < run.best_value - tolerance:
+            run.notes.append(
+                f"solver failure: the MIP dual bound {first:.17g} is below the value "
+                f"{run.best_value:.17g} of a feasible assignment"
+                + (" (also after a solve with tighter tolerances)" if retried else "")
+                + "; discarded -- the bound reported is the certified one")
+            run.phases["mip_bound_discarded"] = True
+            bound = None
+        else:
+            run.notes.append(f"the MIP dual bound {first:.17g} was below a feasible value "
+                             "beyond HiGHS's tolerance; solved again with tighter tolerances")
+    run.phases["mip_seconds"] = time.perf_counter() - t1
+    if bound is not None:
+        if bound < run.best_value:
+            run.phases["mip_bound_deficit"] = run.best_value - bound
+            run.notes.append(f"the MIP dual bound is {run.best_value - bound:.3g} below the "
+                             "incumbent, within HiGHS's gap tolerance: bound = incumbent")
+            bound = run.best_value
+        run.upper["branch-and-bound"] = bound
 
 
 def _assemble(run: _Run, method: str, fixing: bool) -> Result:
     """The Result: incumbent, best proven bound, status by the rules of :mod:`mgc.result`."""
     assert run.seed is not None and run.best is not None
-    bound = max(min(run.upper), run.best_value)
+    bound, bound_from = run.bound()
+    if bound < run.best_value:
+        # Every bound collected is proven, so only the rounding of the objective itself
+        # (a float64 sum of n terms) can put it above one.
+        if run.best_value - bound > _rounding_slack(run.instance, run.best_value):
+            raise SolverError(f"internal inconsistency: the {bound_from} bound {bound!r} is "
+                              f"below the value {run.best_value!r} of a feasible assignment")
+        bound = run.best_value
     gap = relative_gap(run.best_value, bound)
     limit = None
     mip = run.mip.answer if run.mip is not None else None
@@ -268,7 +391,7 @@ def _assemble(run: _Run, method: str, fixing: bool) -> Result:
         status = Status.OPTIMAL
     else:
         limit = (mip.limit if mip is not None and mip.limit else
-                 "time" if run.lp is not None and run.lp.limit else None)
+                 "time" if (run.lp is not None and run.lp.limit) or run.out_of_time else None)
         if limit is not None:
             status = Status.FEASIBLE
         else:  # the backend finished, yet the bounds do not meet: not proven, not a limit
@@ -278,8 +401,12 @@ def _assemble(run: _Run, method: str, fixing: bool) -> Result:
     if mip is not None:
         message = f"{mip.raw_status}: " + str(
             mip.stats.get("highs_message", mip.stats.get("cvxpy_status", "")))
-    else:
+    elif bound_from == "lp":
         message = "optimal: proven by the LP bound"
+    elif status is Status.OPTIMAL:
+        message = f"optimal: proven by the {bound_from} bound"
+    else:
+        message = "time limit before the MIP"
     if run.best_value == run.seed.objective and mip is not None \
             and tuple(run.best) == run.seed.assignment:
         run.notes.append("greedy's assignment is the best found")
@@ -289,6 +416,7 @@ def _assemble(run: _Run, method: str, fixing: bool) -> Result:
         "formulation": run.formulation, "fixing": fixing, **run.phases,
         "greedy_objective": run.seed.objective, "greedy_bound": run.seed.bound,
         "lp_bound": None if run.lp is None else run.lp.bound,
+        "bound_from": bound_from, "bound_certified": bound_from != "branch-and-bound",
     }
     if run.mip is not None and mip is not None:
         form = run.mip.form
@@ -298,10 +426,15 @@ def _assemble(run: _Run, method: str, fixing: bool) -> Result:
             "solve_seconds": mip.solve_seconds, "solver_objective": mip.objective,
             "solver_dual_bound": mip.dual_bound, **mip.stats,
         })
+    certificate = None
+    if bound_from == "lp" and run.lp is not None:
+        certificate = run.lp.certificate
+    elif bound_from == "greedy":
+        certificate = run.seed.certificate
     return Result(method=method, status=status, objective=run.best_value,
                   assignment=tuple(int(a) for a in run.best), bound=bound,
                   seconds=time.perf_counter() - run.t0, message=message, limit=limit,
-                  stats=stats)
+                  stats=stats, certificate=certificate)
 
 
 def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: float | None,

@@ -69,7 +69,7 @@ def test_time_limit_keeps_incumbent_and_says_so():
     assert r.objective >= g.objective
     assert r.bound >= r.objective
     if r.status is mgc.Status.FEASIBLE:
-        assert r.limit == "time" and "TimeLimit" in r.message
+        assert r.limit == "time" and "time" in r.message.lower()
     else:  # solved at once: then it must be proven
         assert r.status is mgc.Status.OPTIMAL and r.gap <= OPTIMALITY_TOLERANCE
 
@@ -133,3 +133,80 @@ def test_a_finished_solve_that_cannot_close_the_gap_is_approximate_not_a_limit(m
     r = mgc.solve(inst, method="ilp", fixing=False)
     assert r.status is mgc.Status.APPROXIMATE and r.limit is None
     assert "not proven optimal" in r.message and r.bound == pytest.approx(1.5)
+
+
+def _lying_backend(inst, dual_bounds):
+    """A backend whose MIP answers the assignment (1, 0) (value 2) with the given dual bounds."""
+    from mgc.solvers.highs import BackendAnswer
+
+    calls = []
+
+    def solve(form, *, integer, time_limit=None, options=None, start=None):
+        calls.append(options)
+        values = form.point_from(inst, np.array([1, 0]))
+        return BackendAnswer(raw_status="kOptimal", limit=None, finished=True, values=values,
+                             row_duals=None, objective=2.0,
+                             dual_bound=dual_bounds[min(len(calls), len(dual_bounds)) - 1],
+                             build_seconds=0.0, solve_seconds=0.0)
+    return solve, calls
+
+
+def test_a_dual_bound_below_a_feasible_value_is_re_solved_then_used(monkeypatch):
+    """Issue 15: a MIP dual bound below a feasible value is a solver failure, never clamped.
+    A second solve with tighter tolerances that agrees is used (and said)."""
+    import mgc.solvers.ilp as ilp_module
+
+    inst = mgc.Instance.from_covers([[{0: 1.1}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
+    solve, calls = _lying_backend(inst, [1.5, 2.0])
+    monkeypatch.setattr(ilp_module, "backend", lambda name: solve)
+    r = mgc.solve(inst, method="ilp", fixing=False)
+    assert len(calls) == 2 and calls[1]["mip_feasibility_tolerance"] == 1e-9
+    assert r.status is mgc.Status.OPTIMAL and r.bound == 2.0 and r.objective == 2.0
+    assert "tighter tolerances" in r.message and r.stats["discarded_mip_bound"] == 1.5
+
+
+def test_a_dual_bound_that_stays_wrong_is_discarded(monkeypatch):
+    import mgc.solvers.ilp as ilp_module
+
+    inst = mgc.Instance.from_covers([[{0: 1.1}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
+    solve, calls = _lying_backend(inst, [1.5, 1.6])
+    monkeypatch.setattr(ilp_module, "backend", lambda name: solve)
+    r = mgc.solve(inst, method="ilp", fixing=False)
+    assert len(calls) == 2
+    # the certified greedy bound (2.1) remains; 2.0 is not proven optimal
+    assert r.status is mgc.Status.APPROXIMATE and r.bound >= 2.0 and r.limit is None
+    assert r.stats["bound_from"] == "greedy" and r.stats["mip_bound_discarded"] is True
+    assert "solver failure" in r.message and "discarded" in r.message
+
+
+def test_a_dual_bound_within_the_tolerance_is_raised_and_recorded(monkeypatch):
+    import mgc.solvers.ilp as ilp_module
+
+    inst = mgc.Instance.from_covers([[{0: 1.1}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
+    solve, calls = _lying_backend(inst, [2.0 - 1e-12])
+    monkeypatch.setattr(ilp_module, "backend", lambda name: solve)
+    r = mgc.solve(inst, method="ilp", fixing=False)
+    assert len(calls) == 1 and r.status is mgc.Status.OPTIMAL and r.bound == 2.0
+    assert r.stats["mip_bound_deficit"] == pytest.approx(1e-12)
+    assert r.stats["bound_from"] == "branch-and-bound" and not r.stats["bound_certified"]
+
+
+@pytest.mark.parametrize("scale", [1e-7, 1e-12, 1e12, 1e19, 1e21])
+def test_issue_15_scaled_random_instance(scale):
+    """Issue 15: at 1e-7 ilp said optimal 3.197e-6 with a bound below the 3.324e-6 of its own
+    scale-1 assignment; lp-cvxpy failed at >= 1e10, ilp did not finish at 1e19, lp raised at
+    1e21. Every exact method agrees with its scale-1 answer, scaled."""
+    from mgc.generators import random_instance
+
+    base = random_instance(10, 5, 40, density=0.3, rng=1)
+    inst = mgc.Instance.from_csr(base.indptr, base.indices, base.data * scale, base.offsets,
+                                 base.n_targets)
+    ref = mgc.solve(base, method="ilp")
+    value = mgc.evaluate(inst, ref.assignment)
+    for method in ("ilp", "ilp-cvxpy"):
+        r = mgc.solve(inst, method=method)
+        assert r.status is mgc.Status.OPTIMAL
+        assert r.objective == pytest.approx(value, rel=1e-9) and r.bound >= value * (1 - 1e-15)
+    for method in ("lp", "lp-cvxpy"):
+        r = mgc.solve(inst, method=method)
+        assert r.bound >= value and r.bound == pytest.approx(scale * mgc.solve(base, method=method).bound, rel=1e-6)
