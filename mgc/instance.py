@@ -576,6 +576,24 @@ class Instance:
         return _frozen(best)
 
     @cached_property
+    def exact_grid(self) -> float:
+        """A power of two s such that every quality is a multiple of 1/s and every sum of
+        qualities (or of differences of them) an exact float64 -- so float sums of this
+        instance's data are exact in any order -- or 0.0 when there is none.
+
+        s is the largest power of two with ``s * T <= 2**52`` (T the sum of all stored
+        qualities); the qualities are on the grid when every ``q * s`` is an integer:
+        integer qualities, dyadic fractions (0.5, 0.25, ...) and their rescalings by powers of
+        two. Solvers use it to skip error bounds that cannot arise.
+        """
+        total = float(np.sum(self._data))
+        if total == 0.0:
+            return 1.0
+        s = 2.0 ** math.floor(math.log2(2.0 ** 52 / total))
+        scaled = self._data * s
+        return s if bool(np.all(scaled == np.floor(scaled))) else 0.0
+
+    @cached_property
     def total_weight(self) -> float:
         """W = sum over targets of the largest quality any candidate gives it.
 

@@ -223,7 +223,9 @@ def dual_bound(instance: Instance, w: Any) -> float:
     rounding"), and exact whenever the exact value is a float. Each robot's best gain is
     found exactly (float gains first, then an exact comparison of those within their
     rounding error of the best, :func:`compare_gains`) and its terms summed exactly with the
-    w's (:func:`sum_up`). Time O(nnz) plus O(n) for the exact sum.
+    w's (:func:`sum_up`). Time O(nnz) plus O(n) for the exact sum. When the data and w lie
+    on the grid of :attr:`mgc.Instance.exact_grid` (integers, dyadic fractions) the float
+    sums are exact already and are used as they are.
 
     Entries of w above the target's largest quality are lowered to it first, which never
     raises B (every ``(q - w_i)^+`` of that target is 0 either way), so B(w) is at most
@@ -242,6 +244,13 @@ def dual_bound(instance: Instance, w: Any) -> float:
         i = int(np.flatnonzero(bad)[0])
         raise InvalidArgumentError(f"w[{i}]", float(w[i]), "dual values must be finite and >= 0")
     w = np.minimum(w, instance.best_quality)
+    s = instance.exact_grid
+    if s > 0:
+        ws = w * s
+        if np.all(ws == np.floor(ws)):
+            # Data and w on the grid of mgc.Instance.exact_grid: every float sum is exact.
+            best = robot_best_gains(instance, marginal_gains(instance, w))
+            return float(np.sum(w) + np.sum(best))
     best = best_candidates(instance, w)
     pos = row_positions(instance.indptr, best)
     q, c = instance.data[pos], w[instance.indices[pos]]

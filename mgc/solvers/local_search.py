@@ -5,7 +5,7 @@ robot's trajectory ("a swap"): sum_j (m_j - 1) neighbours.
 
 ``local-search`` (oblivious: guided by the objective f itself)
     From a start (greedy by default, or ``lp-round``, or any assignment) apply swaps that
-    raise f by more than ``tau = TIE_RTOL * W`` until none is left or ``max_passes`` is
+    raise f by more than ``tau = IMPROVEMENT_RTOL * W`` (1e-10 W) until none is left or ``max_passes`` is
     reached. A *pass* is one scan of the whole neighbourhood. ``strategy="first"``
     (default): robots are scanned in index order and each, in turn, moves at once to its
     best trajectory given the others if that is an improvement (first improving robot,
@@ -16,7 +16,8 @@ robot's trajectory ("a swap"): sum_j (m_j - 1) neighbours.
     Guarantee: ``objective >= f(start)`` (only improving swaps are applied); at a swap-local
     optimum ``objective >= (OPT - k tau) / 2`` (Fisher, Nemhauser and Wolsey 1978,
     doi:10.1007/BFb0121195, for monotone submodular f over a matroid), and from the greedy
-    start ``objective >= OPT / 2`` whatever stops it.
+    start ``objective >= f(greedy) >= OPT / 2`` whatever stops it (greedy's guarantee is
+    exact).
 
 ``non-oblivious-local-search``
     The local search of Filmus and Ward, guided by an auxiliary potential instead of f.
@@ -72,12 +73,11 @@ from mgc.instance import Instance
 from mgc._csr import concat_ranges, row_positions
 from mgc.objective import coverage, dual_bound, evaluate
 from mgc.result import Result, Status
-from mgc.solvers.greedy import tie_tolerance
 from mgc.solvers.registry import Guarantee, Method, half, one_minus_inv_e
 from mgc.validation import check_bool, check_choice, check_int
 
 __all__ = ["local_search", "non_oblivious_local_search", "fw_weights", "potential",
-           "STRATEGIES", "DEFAULT_MAX_PASSES"]
+           "STRATEGIES", "DEFAULT_MAX_PASSES", "IMPROVEMENT_RTOL", "improvement_threshold"]
 
 #: How a pass picks its move: the first improving robot, or the single best swap.
 Strategy = Literal["first", "best"]
@@ -85,6 +85,16 @@ STRATEGIES: tuple[str, ...] = get_args(Strategy)
 
 #: Default cap on passes (scans of the whole neighbourhood).
 DEFAULT_MAX_PASSES = 1000
+
+#: A swap is applied only when it raises its objective by more than this times W (the
+#: instance's total weight): the search stops at a tau-local optimum, tau = IMPROVEMENT_RTOL W,
+#: instead of chasing improvements at the level of rounding.
+IMPROVEMENT_RTOL = 1e-10
+
+
+def improvement_threshold(instance: Instance) -> float:
+    """tau = IMPROVEMENT_RTOL * W: the smallest improvement a swap must bring."""
+    return IMPROVEMENT_RTOL * instance.total_weight
 
 
 def fw_weights(h: int) -> np.ndarray:
@@ -269,7 +279,7 @@ def _oblivious(instance: Instance, assignment: np.ndarray, *, strategy: str, max
     offsets = instance.offsets
     indptr, indices, data = instance.indptr, instance.indices, instance.data
     counts = instance.trajectory_counts
-    tau = tie_tolerance(instance)
+    tau = improvement_threshold(instance)
     entry_row = instance.entry_candidate
     entry_robot = instance.entry_robot
     assignment = assignment.copy()
@@ -420,7 +430,7 @@ def _non_oblivious(instance: Instance, assignment: np.ndarray, *, strategy: str,
     offsets = instance.offsets
     beta = fw_weights(k + 1)
     dbeta = np.append(beta[1:] - beta[:-1], -beta[-1])  # beta_{t+1} - beta_t, beta_{k+2} = 0
-    tau = tie_tolerance(instance)
+    tau = improvement_threshold(instance)
     assignment = assignment.copy()
     mask = np.zeros(instance.n_candidates, dtype=bool)
     mask[offsets[:-1] + assignment] = True
@@ -518,20 +528,33 @@ _OPTIONS = {
 }
 _CHECKS = {"max_passes": _check_passes}
 
+
+def _prepare_start(instance: Instance, options: dict[str, Any]) -> None:
+    """Load what the start method needs (greedy's kernel, or HiGHS for lp-round)."""
+    from mgc.solvers import _prepare
+
+    start = options.get("start", "greedy")
+    if isinstance(start, str) and start == "greedy":
+        _prepare.greedy_kernel(instance, {})
+    elif isinstance(start, str) and start == "lp-round":
+        _prepare.highs(instance, {})
+
 METHODS = (
     Method("local-search", local_search, "heuristic", Guarantee(
-        "objective >= f(start) (greedy's by default, so >= (OPT - k tau) / 2); at a swap-local "
-        "optimum objective >= (OPT - k tau) / 2 from any start",
+        "objective >= f(start) (greedy's by default, so >= OPT / 2); at a swap-local "
+        "optimum objective >= (OPT - k tau) / 2 from any start, tau = 1e-10 W the smallest "
+        "improvement a swap must bring",
         "Fisher, Nemhauser and Wolsey 1978, doi:10.1007/BFb0121195", "1/2", half),
         "improving single-robot swaps on f from greedy (or any start) until none is left",
-        option_help=_OPTIONS, option_checks=_CHECKS),
+        option_help=_OPTIONS, option_checks=_CHECKS, version="2", prepare=_prepare_start),
     Method("non-oblivious-local-search", non_oblivious_local_search, "heuristic", Guarantee(
         "objective >= (1 - 1/e) OPT - k tau when the search ends at a swap-local optimum of "
-        "the potential (limit None; the pass cap or a time limit voids it)",
+        "the potential (limit None; the pass cap or a time limit voids it), tau = 1e-10 W "
+        "the smallest improvement a swap must bring",
         "Filmus and Ward, STACS 2012, doi:10.4230/LIPIcs.STACS.2012.601", "1 - 1/e",
         one_minus_inv_e),
         "Filmus and Ward's swap search on an auxiliary potential, from greedy (or any start)",
         option_help={**_OPTIONS, "polish": "finish with the oblivious search on f (which "
                                            "can only raise f)"},
-        option_checks=_CHECKS),
+        option_checks=_CHECKS, version="2", prepare=_prepare_start),
 )

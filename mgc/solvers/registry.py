@@ -26,8 +26,8 @@ model): no registration needed.
 
 >>> from mgc.solvers import method_info
 >>> g = method_info("greedy")
->>> g.kind, g.guarantee.statement.split(",")[0], g.guarantee.ratio(8)
-('heuristic', 'objective >= (OPT - k tau) / 2', 0.5)
+>>> g.kind, g.guarantee.statement.split(" (")[0], g.guarantee.ratio(8)
+('heuristic', 'objective >= OPT / 2', 0.5)
 >>> method_info("lp").guarantee.ratio(2)  # OPT / bound >= 1 - (1 - 1/k)^k
 0.75
 >>> [o.name for o in method_info("local-search").options]
@@ -215,7 +215,10 @@ class Method:
     ``guarantee``, a one-line ``summary`` and a ``version`` (change it when the method's
     answers change: studies key stored results by it). ``option_help`` describes options
     and ``option_checks`` validates those whose annotation says too little (``Literal``,
-    ``bool``, ``int`` and ``float`` annotations are checked without one). ``options``,
+    ``bool``, ``int`` and ``float`` annotations are checked without one). ``prepare(instance,
+    options)``, if given, does the work that is not the solve -- imports, loading compiled
+    code, starting a backend process -- and :func:`mgc.solve` calls it before its clock
+    starts, so ``Result.seconds`` measures the solve alone. ``options``,
     ``takes_time_limit`` and ``takes_rng`` are derived from the function's signature.
     """
 
@@ -227,6 +230,8 @@ class Method:
     version: str = "1"
     option_help: Mapping[str, str] = field(default_factory=dict, repr=False)
     option_checks: Mapping[str, Callable[[Any], Any]] = field(default_factory=dict, repr=False)
+    prepare: Callable[[Any, dict[str, Any]], None] | None = field(default=None, repr=False,
+                                                                  compare=False)
     options: tuple[Option, ...] = field(init=False, repr=False)
     takes_time_limit: bool = field(init=False)
     takes_rng: bool = field(init=False, repr=False)

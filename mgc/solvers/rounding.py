@@ -79,6 +79,7 @@ from mgc._csr import concat_ranges
 from mgc.objective import evaluate
 from mgc.result import Result, Status
 from mgc.solvers.highs import check_options
+from mgc.solvers._prepare import combine, greedy_kernel, highs
 from mgc.solvers.registry import Guarantee, Method, lp_factor
 
 __all__ = ["lp_round", "expected_value", "lp_value", "derandomize", "guarantee_factor",
@@ -374,5 +375,6 @@ METHODS = (
            "the LP rounded by conditional expectations (independent rounding, derandomised); "
            "bound = the LP's certified B(w)",
            option_help={"lp_options": "HiGHS options for the LP: 'auto' (by structure) or a "
-                                      "dict"}),
+                                      "dict"},
+           version="2", prepare=combine(highs, greedy_kernel)),
 )

@@ -14,7 +14,7 @@ def test_listing_names_every_method_with_its_guarantee(capsys):
     out = capsys.readouterr().out
     for name in methods():
         assert f"{name}  ({method_info(name).kind}" in out
-    assert "guarantee: objective >= (OPT - k tau) / 2" in out and "--option engine=" in out
+    assert "guarantee: objective >= OPT / 2" in out and "--option engine=" in out
 
 
 def test_json_is_the_records(capsys):

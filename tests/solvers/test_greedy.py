@@ -1,6 +1,9 @@
-"""Greedy: Algorithm 1 exactly, lazy greedy agrees, the 1/2 guarantee and its bound."""
+"""Greedy: Algorithm 1 exactly (the exact tie rule), every engine and lazy greedy agree with
+the literal transcription in exact arithmetic, the 1/2 guarantee (exactly) and its bound."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pytest
@@ -8,10 +11,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import mgc
-from mgc.solvers.greedy import tie_tolerance
 from mgc.testing import instances
 
 from literal_algorithm1 import algorithm1  # tests/solvers is put on sys.path by its conftest
+
+ENGINES = ("numba", "numpy", "python")
 
 
 def integer_instances():
@@ -24,50 +28,134 @@ def integer_instances():
     )
 
 
+@st.composite
+def near_tie_instances(draw):
+    """An instance in which some qualities are nudged by 1 ulp or 1e-12 relative, so that
+    marginal gains differ by far less than any fixed tolerance (or tie exactly)."""
+    inst = draw(instances(robots=(1, 4), trajectories=(1, 4), targets=(1, 6)))
+    data = np.array(inst.data)
+    if data.size:
+        picks = draw(st.lists(st.integers(0, data.size - 1), max_size=4))
+        for e in picks:
+            how = draw(st.sampled_from(["ulp+", "ulp-", "1e-12", "-1e-12"]))
+            if how == "ulp+":
+                data[e] = np.nextafter(data[e], np.inf)
+            elif how == "ulp-":
+                data[e] = np.nextafter(data[e], 0.0)
+            else:
+                data[e] = data[e] * (1.0 + float(how))
+    return mgc.Instance.from_csr(inst.indptr, inst.indices, data, inst.offsets, inst.n_targets)
+
+
+def _all_agree(inst):
+    sigma = algorithm1(inst)
+    for engine in ENGINES:
+        assert list(mgc.solve(inst, method="greedy", engine=engine).assignment) == sigma, engine
+    assert list(mgc.solve(inst, method="lazy-greedy").assignment) == sigma
+    return sigma
+
+
 @given(integer_instances())
 def test_matches_literal_transcription_exact_ties(inst):
-    sigma = algorithm1(inst)
-    assert list(mgc.solve(inst, method="greedy").assignment) == sigma
-    assert list(mgc.solve(inst, method="lazy-greedy").assignment) == sigma
+    _all_agree(inst)
 
 
 @given(instances())
 def test_matches_literal_transcription(inst):
-    sigma = algorithm1(inst)
+    sigma = _all_agree(inst)
     g = mgc.solve(inst, method="greedy")
-    lazy = mgc.solve(inst, method="lazy-greedy")
-    assert list(g.assignment) == sigma
-    assert list(lazy.assignment) == sigma
-    assert g.objective == lazy.objective == mgc.evaluate(inst, sigma)
+    assert g.objective == mgc.solve(inst, method="lazy-greedy").objective == mgc.evaluate(inst, sigma)
+
+
+@given(near_tie_instances())
+def test_matches_literal_transcription_near_ties(inst):
+    """Issue 15: with a tolerance of 1e-10 W, greedy and lazy-greedy disagreed on 1,268 of
+    20,443 crafted tie cases. With the exact rule they agree with exact arithmetic."""
+    _all_agree(inst)
+
+
+def test_one_ulp_decides():
+    """Gains 1 ulp apart: the larger wins although it belongs to a later robot."""
+    one_plus = math.nextafter(1.0, 2.0)
+    inst = mgc.Instance.from_covers([[{0: 1.0}], [{1: one_plus}]], n_targets=2)
+    for engine in ENGINES:
+        assert mgc.solve(inst, method="greedy", engine=engine).stats["order"] == [1, 0]
+    assert mgc.solve(inst, method="lazy-greedy").stats["order"] == [1, 0]
+
+
+@pytest.mark.parametrize("W", [2.0, 1e6, 1e12])
+def test_relative_1e_12_decides_at_every_weight(W):
+    """Robot 2 alone sees a target of weight W (so the old tolerance 1e-10 W was large); in
+    round 2, gains 1 and 1 + 1e-12 must not count as a tie."""
+    inst = mgc.Instance.from_covers([[{0: 1.0}], [{1: 1.0 + 1e-12}], [{2: W}]], n_targets=3)
+    for engine in ENGINES:
+        assert mgc.solve(inst, method="greedy", engine=engine).stats["order"][1] == 1
+    assert mgc.solve(inst, method="lazy-greedy").stats["order"][1] == 1
+
+
+def test_equal_sums_in_different_orders_are_a_tie():
+    """1 + 2^-53 + 2^-53 summed left to right rounds to 1; the other order gives 1 + 2^-52.
+    Exactly they are equal: a tie, so the lower robot wins."""
+    tiny = 2.0 ** -53
+    assert (1.0 + tiny) + tiny != (tiny + tiny) + 1.0
+    inst = mgc.Instance.from_covers([[{0: 1.0, 1: tiny, 2: tiny}], [{3: tiny, 4: tiny, 5: 1.0}]],
+                                    n_targets=6)
+    for engine in ENGINES:
+        assert mgc.solve(inst, method="greedy", engine=engine).stats["order"] == [0, 1]
+    assert mgc.solve(inst, method="lazy-greedy").stats["order"] == [0, 1]
+    assert algorithm1(inst) == [0, 0]
+
+
+def _trap(dummies: int, rel: float = 0.99e-10) -> tuple[mgc.Instance, float]:
+    """Issue 15's trap: robot 0 has {a: 1 - d}, {b: 1} and `dummies` candidates each covering
+    one dummy target of weight 1; robot 1 has {a: 1 - d}. d = rel (M + 1) is below the old
+    tolerance 1e-10 W, which took a (ratio 0.4999975 at M = 100,000)."""
+    d = rel * (dummies + 1)
+    robot0 = [{0: 1 - d}, {1: 1.0}] + [{2 + i: 1.0} for i in range(dummies)]
+    return mgc.Instance.from_covers([robot0, [{0: 1 - d}]], n_targets=dummies + 2), d
+
+
+@pytest.mark.parametrize("dummies", [10, 1000, 100_000])
+def test_large_weight_near_tie_trap(dummies):
+    inst, d = _trap(dummies)
+    opt = 2 - d  # robot 0 on b (or a dummy), robot 1 on a
+    for method, kw in [("greedy", {"engine": e}) for e in ("numba", "numpy")] + [("lazy-greedy", {})]:
+        r = mgc.solve(inst, method=method, **kw)
+        assert r.assignment == (1, 0), method
+        assert r.objective / opt >= 0.5 and r.objective == pytest.approx(opt, rel=1e-15)
+        assert r.bound >= opt
 
 
 @given(instances())
-def test_compiled_and_interpreted_kernels_agree(inst):
-    fast = mgc.solve(inst, method="greedy")
+def test_engines_agree(inst):
+    fast = mgc.solve(inst, method="greedy", engine="numba")
     slow = mgc.solve(inst, method="greedy", engine="python")
-    assert fast.assignment == slow.assignment
+    vec = mgc.solve(inst, method="greedy", engine="numpy")
+    assert fast.assignment == slow.assignment == vec.assignment
+    # the same kernel compiled and interpreted: the same floats
     assert fast.bound == slow.bound and fast.stats["prefix_bounds"] == slow.stats["prefix_bounds"]
+    assert vec.bound == pytest.approx(fast.bound, rel=1e-12, abs=1e-300)
 
 
-@given(instances())
+@given(st.one_of(instances(), near_tie_instances(), integer_instances()))
 def test_half_guarantee_and_bounds(inst):
     opt = mgc.solve(inst, method="brute-force").objective
     for method in ("greedy", "lazy-greedy"):
         r = mgc.solve(inst, method=method)
         assert r.status is (mgc.Status.OPTIMAL if r.gap <= 1e-9 else mgc.Status.APPROXIMATE)
-        assert r.objective >= opt / 2 - 1e-12
-        assert r.objective <= opt + 1e-12
-        assert r.bound >= opt - 1e-9
-        assert r.bound <= 2 * r.objective + inst.n_robots * tie_tolerance(inst) + 1e-12
+        assert 2 * r.objective >= opt          # exactly, no slack
+        assert r.objective <= opt
+        assert r.bound >= opt                  # proven: no rounding slack needed
+        assert r.bound <= 2 * r.objective * (1 + 1e-13) + 1e-300
         if r.certificate is not None:
-            assert mgc.dual_bound(inst, r.certificate) == pytest.approx(r.bound, rel=1e-12, abs=1e-12)
+            assert mgc.dual_bound(inst, r.certificate) <= r.bound * (1 + 1e-13)
 
 
 def test_all_prefix_bound_at_least_as_tight_as_lazy():
     inst = mgc.load(__import__("pathlib").Path(__file__).parents[2] / "instances/examples/example-8x9x50.json")
     g, lazy = mgc.solve(inst, method="greedy"), mgc.solve(inst, method="lazy-greedy")
     assert g.assignment == lazy.assignment
-    assert g.bound <= lazy.bound + 1e-12
+    assert g.bound <= lazy.bound * (1 + 1e-13)
     assert len(g.stats["prefix_bounds"]) == inst.n_robots + 1
 
 
@@ -90,8 +178,24 @@ def test_tie_rule_lowest_robot_then_trajectory():
 
 def test_no_targets_and_single_robot():
     inst = mgc.Instance.from_dense([np.zeros((3, 0)), np.zeros((1, 0))])
-    r = mgc.solve(inst, method="greedy")
-    assert r.objective == 0.0 and r.bound == 0.0 and r.assignment == (0, 0)
+    for engine in ENGINES:
+        r = mgc.solve(inst, method="greedy", engine=engine)
+        assert r.objective == 0.0 and r.bound == 0.0 and r.assignment == (0, 0)
     one = mgc.Instance.from_covers([[{0: 1.0}, {0: 2.0, 1: 0.5}]], n_targets=2)
     r = mgc.solve(one, method="greedy")
-    assert r.assignment == (1,) and r.bound == r.objective == 2.5
+    assert r.assignment == (1,) and r.bound == pytest.approx(2.5, rel=1e-15) and r.objective == 2.5
+    assert r.status is mgc.Status.OPTIMAL
+
+
+def test_auto_engine_choice_depends_on_the_instance_only():
+    """The same instance gets the same engine (and so the same bound) in every process."""
+    from mgc.generators import random_instance
+    from mgc.solvers import greedy as module
+
+    small = mgc.Instance.from_covers([[{0: 1.0}]], n_targets=1)
+    large = random_instance(100, 9, 1000, density=0.01, rng=0)
+    assert module.resolve_engine(small, "auto") == "numpy"
+    assert module.resolve_engine(large, "auto") == "numba"
+    assert module.resolve_engine(small, "numba") == "numba"
+    with pytest.raises(mgc.InvalidArgumentError, match="engine"):
+        module.resolve_engine(small, "fortran")

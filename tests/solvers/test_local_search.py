@@ -15,7 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import mgc
-from mgc.solvers.greedy import tie_tolerance
+from mgc.solvers.local_search import improvement_threshold as tie_tolerance
 from mgc.solvers.local_search import (_insertion_gains, fw_weights, local_search,
                                       non_oblivious_local_search, potential)
 from mgc.testing import instance_and_assignment, instances

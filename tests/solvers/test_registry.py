@@ -188,7 +188,7 @@ def test_not_an_instance():
 
 
 @pytest.mark.parametrize("options, words", [
-    ({"engine": "fortran"}, "engine = 'fortran': must be one of numba, python"),
+    ({"engine": "fortran"}, "engine = 'fortran': must be one of auto, numba, numpy, python"),
     ({"bogus": 1}, "options = 'bogus': method 'greedy' takes engine"),
 ])
 def test_options_are_checked_by_the_record(options, words):
