@@ -68,8 +68,10 @@ from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
 from mgc.solvers.formulation import KINDS, Formulation, build
 from mgc.solvers.greedy import greedy
 from mgc.errors import SolverError
+from mgc.solvers._deadline import abandoned_threads
 from mgc.solvers.highs import UNIT_ROUNDOFF, BackendAnswer, check_options
-from mgc.solvers.lp import backend, choose_lp_options, relaxation
+from mgc.solvers.lp import backend, choose_lp_options, relaxation, setup_seconds
+from mgc.solvers._prepare import combine, cvxpy, greedy_kernel, highs
 from mgc.solvers.registry import Guarantee, Method, one
 from mgc.validation import check_choice
 
@@ -178,10 +180,16 @@ class _Run:
             return None
         return share * (self.time_limit - (time.perf_counter() - self.t0))
 
-    def has_time(self) -> bool:
-        """Is there time for another backend step? (Records it when there is not.)"""
-        left = self.remaining()
-        if left is not None and left < MIN_STEP_SECONDS:
+    def has_time(self, instance: Instance | None = None, share: float = 1.0) -> bool:
+        """Is there time for another backend step (building a model of ``instance``, if
+        given, included)? Records it when there is not."""
+        left = self.remaining(share)
+        need = MIN_STEP_SECONDS
+        if instance is not None:
+            # A backend abandoned at its limit still runs (until its next check): the build
+            # then shares the processor with it.
+            need += setup_seconds(instance) * (2.0 if abandoned_threads() else 1.0)
+        if left is not None and left < need:
             self.out_of_time = True
             return False
         return True
@@ -258,7 +266,7 @@ def _greedy_seed(run: _Run) -> None:
 
 def _lp_bound(run: _Run) -> bool:
     """The LP relaxation with half the time left; True when it gave a certified bound."""
-    if not run.has_time():
+    if not run.has_time(run.instance, 0.5):
         return False
     left = run.remaining(0.5)
     run.lp = relaxation(run.instance, "highs", time_limit=left,
@@ -274,9 +282,11 @@ def _support_incumbent(run: _Run) -> None:
     """The MIP over the candidates in the LP's support, with a quarter of the time left."""
     assert run.lp is not None
     support = np.asarray(run.lp.stats["s"]) > SUPPORT_THRESHOLD
-    if support.sum() >= run.instance.n_candidates or not run.has_time():
+    if support.sum() >= run.instance.n_candidates:
         return
     restriction = Restriction.apply(run.instance, support)
+    if not run.has_time(restriction.instance, 0.25):
+        return
     t1 = time.perf_counter()
     found = _mip(run, restriction, time_limit=run.remaining(0.25), start=None)
     run.phases["support_mip_seconds"] = time.perf_counter() - t1
@@ -329,9 +339,9 @@ def _final_mip(run: _Run, warm_start: bool) -> None:
     if run.gap() <= OPTIMALITY_TOLERANCE:
         run.notes.append("the incumbent meets the LP bound: no branch and bound needed")
         return
-    if not run.has_time():
-        return
     work = run.work or Restriction.identity(run.instance)
+    if not run.has_time(work.instance):
+        return
     start = run.best if warm_start and run.backend == "highs" else None
     t1 = time.perf_counter()
     run.mip = _mip(run, work, time_limit=run.remaining(), start=start)
@@ -343,7 +353,7 @@ def _final_mip(run: _Run, warm_start: bool) -> None:
         first = bound
         run.phases["discarded_mip_bound"] = first
         retried = False
-        if run.has_time():
+        if run.has_time(work.instance):
             retried = True
             again = _mip(run, work, time_limit=run.remaining(),
                          start=run.best if run.backend == "highs" else None,
@@ -498,8 +508,10 @@ METHODS = (
            "for an incumbent, Lagrangian fixing of candidates that cannot beat it, then the MIP "
            "seeded with the incumbent",
            option_help={**_OPTIONS, "warm_start": "give HiGHS the incumbent as a MIP start",
-                        "fixing": "run the LP-guided reductions (False: the whole model at once)"}),
+                        "fixing": "run the LP-guided reductions (False: the whole model at once)"},
+           version="2", prepare=combine(greedy_kernel, highs)),
     Method("ilp-cvxpy", ilp_cvxpy, "exact", GUARANTEE,
            "the same model through cvxpy (HiGHS), without reductions: an independent "
-           "cross-check", option_help=_OPTIONS),
+           "cross-check", option_help=_OPTIONS, version="2",
+           prepare=combine(greedy_kernel, cvxpy)),
 )

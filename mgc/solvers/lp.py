@@ -27,9 +27,10 @@ from mgc.objective import dual_bound
 from mgc.result import Result, Status
 from mgc.solvers.formulation import Formulation, build
 from mgc.solvers.highs import BackendAnswer, solve_highs
+from mgc.solvers._prepare import cvxpy, highs
 from mgc.solvers.registry import Guarantee, Method, lp_factor
 
-__all__ = ["lp", "lp_cvxpy", "relaxation", "lp_certificate", "choose_lp_options",
+__all__ = ["lp", "lp_cvxpy", "relaxation", "lp_certificate", "choose_lp_options", "setup_seconds",
            "resolve_lp_options", "backend", "AUTO_SIMPLEX_FROM", "GUARANTEE"]
 
 
@@ -104,15 +105,36 @@ def resolve_lp_options(instance: Instance, options: Any, *, field: str = "option
     raise InvalidArgumentError(field, options, "must be 'auto' or a dict of HiGHS options")
 
 
+#: Seconds per stored quality that building a formulation and handing it to HiGHS may take:
+#: twice the 0.155 s measured for the 280,000 of lp-gap-k6 on a quiet 2-core machine (on a
+#: loaded one it took up to 0.37 s; benchmarks/bench_limits.py). A time-limited step that has
+#: less time than this left is not started.
+SETUP_SECONDS_PER_ENTRY = 1.2e-6
+
+
+def setup_seconds(instance: Instance) -> float:
+    """The estimated time to build a model of ``instance`` and pass it to a backend."""
+    return SETUP_SECONDS_PER_ENTRY * (instance.nnz + instance.n_candidates)
+
+
 def relaxation(instance: Instance, backend_name: str, *, time_limit: float | None,
                options: dict[str, Any] | None, method: str = "lp") -> Result:
     """Solve the LP relaxation with ``backend_name``: the :class:`Result` of ``lp``.
 
     Status ``relaxation`` with the certified bound, or ``no_solution`` with the ``limit``
-    that stopped the backend first.
+    that stopped the backend first -- at once when ``time_limit`` is shorter than building
+    the model is estimated to take (:func:`setup_seconds`), which no backend could overrule.
     """
     t0 = time.perf_counter()
+    if time_limit is not None and time_limit < setup_seconds(instance):
+        return Result(method=method, status=Status.NO_SOLUTION, objective=None,
+                      assignment=None, bound=None, seconds=time.perf_counter() - t0,
+                      message=f"time limit: {time_limit:.3g} s is shorter than building the "
+                              f"LP takes (about {setup_seconds(instance):.3g} s)",
+                      limit="time")
     form = build(instance, "assignment")
+    if time_limit is not None:  # the model's build counts
+        time_limit = max(1e-3, time_limit - (time.perf_counter() - t0))
     ans: BackendAnswer = backend(backend_name)(form, integer=False, time_limit=time_limit,
                                                options=options)
     stats: dict[str, Any] = {
@@ -169,8 +191,10 @@ METHODS = (
            "the LP relaxation on HiGHS (dual simplex or interior point, chosen by structure); "
            "bound certified by the LP duals",
            option_help={"options": "'auto' (choose the algorithm from the instance), a dict "
-                                   "of HiGHS options, or None (HiGHS's defaults)"}),
+                                   "of HiGHS options, or None (HiGHS's defaults)"},
+           version="2", prepare=highs),
     Method("lp-cvxpy", lp_cvxpy, "relaxation", GUARANTEE,
            "the same LP through cvxpy with Clarabel, a cross-check",
-           option_help={"options": "Clarabel settings passed through cvxpy"}),
+           option_help={"options": "Clarabel settings passed through cvxpy"},
+           version="2", prepare=cvxpy),
 )
