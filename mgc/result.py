@@ -35,8 +35,13 @@ status, which limit (``"time"``, ``"passes"``, ``"nodes"``, ...) cut the method'
     ``message``, so one broken solve is a row of the study, not a lost run. A direct call of
     :func:`mgc.solve` raises the SolverError instead.
 
-Result files use the ``mgc-result`` JSON format, version 1 (:meth:`Result.to_dict`,
-:func:`save_result`, :func:`load_result`).
+Result files use the ``mgc-result`` JSON format (:meth:`Result.to_dict`,
+:func:`save_result`, :func:`load_result`). Version 2 (written since the instance hash was
+added) has the keys of version 1 plus ``instance_hash``, the
+:attr:`mgc.Instance.content_hash` of the instance solved, so that ``mgc verify`` can tell a
+result checked against the wrong instance; it may be null (a Result built by hand). Both
+versions are read; a version-1 file loads with ``instance_hash = None`` (verify then says
+the hash could not be compared).
 """
 
 from __future__ import annotations
@@ -54,6 +59,7 @@ import numpy as np
 from mgc.errors import FormatError
 
 __all__ = ["Status", "Result", "OPTIMALITY_TOLERANCE", "RESULT_FORMAT", "RESULT_VERSION",
+           "READABLE_VERSIONS",
            "HAS_ASSIGNMENT", "save_result", "load_result", "relative_gap", "settle_status",
            "status_problems"]
 
@@ -61,7 +67,10 @@ __all__ = ["Status", "Result", "OPTIMALITY_TOLERANCE", "RESULT_FORMAT", "RESULT_
 OPTIMALITY_TOLERANCE = 1e-9
 
 RESULT_FORMAT = "mgc-result"
-RESULT_VERSION = 1
+RESULT_VERSION = 2
+
+#: The versions :meth:`Result.from_dict` reads (1: without ``instance_hash``).
+READABLE_VERSIONS = (1, 2)
 
 
 class Status(str, enum.Enum):
@@ -182,8 +191,11 @@ class Result:
         Method-specific numbers (iterations, nodes, build/solve seconds, the LP's fractional
         solution, ...). Always JSON-serialisable after :meth:`to_dict`.
     certificate : numpy.ndarray or None
-        A dual vector w >= 0 with ``mgc.dual_bound(instance, w) == bound`` (up to rounding),
-        when the bound is of that form; lets anyone re-check the bound.
+        A dual vector w >= 0 with ``mgc.dual_bound(instance, w) <= bound`` (equal up to the
+        rounding of the method's own sums), when the bound is of that form; lets anyone
+        re-check the bound.
+    instance_hash : str or None
+        :attr:`mgc.Instance.content_hash` of the instance solved (set by :func:`mgc.solve`).
     """
 
     method: str
@@ -196,6 +208,7 @@ class Result:
     limit: str | None = None
     stats: Mapping[str, Any] = field(default_factory=dict)
     certificate: np.ndarray | None = None
+    instance_hash: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "status", Status(self.status))
@@ -233,7 +246,8 @@ class Result:
 
     # ------------------------------------------------------------------ files
     def to_dict(self, *, certificate: bool = True) -> dict[str, Any]:
-        """The ``mgc-result`` version-1 document (``upper_bound`` is the bound)."""
+        """The ``mgc-result`` document, version :data:`RESULT_VERSION` (``upper_bound`` is the
+        bound)."""
         doc: dict[str, Any] = {
             "format": RESULT_FORMAT,
             "version": RESULT_VERSION,
@@ -247,6 +261,7 @@ class Result:
             "limit": self.limit,
             "message": self.message,
             "stats": _clean(self.stats),
+            "instance_hash": self.instance_hash,
         }
         if certificate and self.certificate is not None:
             doc["certificate"] = {"kind": "dual", "w": self.certificate.tolist()}
@@ -260,8 +275,13 @@ class Result:
 
         if doc.get("format") != RESULT_FORMAT:
             raise fail("format", doc.get("format"), f"expected {RESULT_FORMAT!r}")
-        if doc.get("version") != RESULT_VERSION:
-            raise fail("version", doc.get("version"), f"this mgc reads version {RESULT_VERSION}")
+        version = doc.get("version")
+        if isinstance(version, bool) or version not in READABLE_VERSIONS:
+            raise fail("version", version, "this mgc reads versions "
+                       + ", ".join(map(str, READABLE_VERSIONS)))
+        instance_hash = doc.get("instance_hash") if version >= 2 else None
+        if instance_hash is not None and not isinstance(instance_hash, str):
+            raise fail("instance_hash", instance_hash, "must be a string or null")
         try:
             status = Status(doc["status"])
         except (KeyError, ValueError):
@@ -291,6 +311,7 @@ class Result:
             assignment=assignment, bound=doc.get("upper_bound"),
             seconds=float(doc.get("seconds") or 0.0), message=str(doc.get("message", "")),
             limit=doc.get("limit"), stats=doc.get("stats") or {}, certificate=w,
+            instance_hash=instance_hash,
         )
 
     def summary(self) -> str:

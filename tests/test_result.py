@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import mgc
-from mgc.result import load_result, relative_gap, save_result
+from mgc.errors import FormatError
+from mgc.result import Result, load_result, relative_gap, save_result
 
 
 def test_gap_is_derived():
@@ -55,3 +56,22 @@ def test_result_is_frozen():
     with pytest.raises(ValueError):
         r.certificate[0] = 2.0
     assert r.assignment == (0,) and r.status is mgc.Status.APPROXIMATE
+
+
+def test_format_versions_1_and_2():
+    """Version 2 records the instance's content hash; version-1 files still load (no hash)."""
+    import mgc
+
+    inst = mgc.Instance.from_covers([[{0: 1.5}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
+    r = mgc.solve(inst, method="greedy")
+    doc = r.to_dict()
+    assert doc["version"] == 2 and doc["instance_hash"] == inst.content_hash
+    assert Result.from_dict(doc).instance_hash == inst.content_hash
+    old = {k: v for k, v in doc.items() if k != "instance_hash"} | {"version": 1}
+    assert Result.from_dict(old).instance_hash is None
+    # a version-1 document's stray key is not trusted as a hash
+    assert Result.from_dict(old | {"instance_hash": "x"}).instance_hash is None
+    with pytest.raises(FormatError, match="version = 3"):
+        Result.from_dict(doc | {"version": 3})
+    with pytest.raises(FormatError, match="instance_hash"):
+        Result.from_dict(doc | {"instance_hash": 5})

@@ -23,7 +23,7 @@ def test_every_method_verifies(inst, method):
     r = mgc.solve(inst, method=method)
     report = verify(inst, r)
     assert report.ok, report.summary()
-    # Tiny instances are enumerable, so every bound (even the ILP's) is proven.
+    # Every claim is proven (the hash is recorded, so nothing is skipped).
     assert not report.skipped, report.summary()
     # A round trip through the file format changes nothing.
     assert verify(inst, mgc.Result.from_dict(r.to_dict())).ok
@@ -97,12 +97,16 @@ def test_false_optimal_claim_fails(inst):
     assert g.objective < opt  # this instance has a greedy gap
     claim = g.replace(status=mgc.Status.OPTIMAL, bound=g.objective, certificate=None)
     report = verify(inst, claim)
-    assert not report.ok
-    assert {"bound proven", "optimal (enumeration)"} <= names(report, False)
-    # Without enumeration the false bound cannot be refuted, only left unproven.
+    assert not report.ok and {"bound proven", "optimal"} <= names(report, False)
+    assert "enumeration" in report.summary()
+    # Without enumeration, verify's own exact re-solve refutes it (issue 15: this passed
+    # with "1 check could not be carried out").
     report2 = verify(inst, claim, enumerate_limit=0)
-    assert report2.ok and "bound proven" in names(report2, None)
-    assert not verify(inst, claim, enumerate_limit=0, strict=True).ok
+    assert not report2.ok and {"bound proven", "optimal"} <= names(report2, False)
+    assert "re-solve" in report2.summary()
+    # Forbidden to prove it any way that could, verify fails the claim: it cannot prove it.
+    report3 = verify(inst, claim, enumerate_limit=0, resolve=False)
+    assert not report3.ok and "not proven" in report3.summary()
 
 
 def test_optimal_with_a_gap_fails(inst):
@@ -112,21 +116,61 @@ def test_optimal_with_a_gap_fails(inst):
 
 
 def test_ilp_bound_without_certificate(inst):
-    """The ILP's bound has no B(w) certificate (it is below the LP); enumeration proves it."""
+    """A branch-and-bound bound has no B(w) certificate (it is below the LP): enumeration or
+    verify's own re-solve proves it; with neither allowed, the claim fails."""
     r = mgc.solve(inst, method="ilp", fixing=False)
     assert r.certificate is None and r.stats["bound_from"] == "branch-and-bound"
     assert verify(inst, r).ok
-    unproven = verify(inst, r, lp=False, enumerate_limit=0)
-    assert unproven.ok and "bound proven" in names(unproven, None)
-    assert not verify(inst, r, lp=False, enumerate_limit=0, strict=True).ok
+    resolved = verify(inst, r, lp=False, enumerate_limit=0)
+    assert resolved.ok and "re-solve" in resolved.proven_by
+    assert "threshold formulation" in resolved.proven_by  # the other formulation
+    unproven = verify(inst, r, lp=False, enumerate_limit=0, resolve=False)
+    assert not unproven.ok and {"bound proven", "optimal"} <= names(unproven, False)
+
+
+def test_an_lp_proven_ilp_optimum_carries_its_certificate(inst):
+    from mgc.generators import generate
+
+    easy = generate("random", k=4, m=3, n=10, density=0.3, seed=1)
+    r = mgc.solve(easy, method="ilp")
+    if r.stats["bound_from"] == "lp":
+        assert r.certificate is not None
+        report = verify(easy, r, enumerate_limit=0, resolve=False, lp=False)
+        assert report.ok and "certificate" in report.proven_by
+
+
+def test_instance_hash_is_compared_first(inst):
+    from mgc.generators import generate
+
+    r = mgc.solve(inst, method="greedy")
+    assert r.instance_hash == inst.content_hash
+    other = generate("random", k=6, m=4, n=20, density=0.3, seed=6)
+    report = verify(other, r)
+    assert not report.ok and [c.name for c in report.checks] == ["instance"]
+    assert "content hash mismatch" in report.summary()
+    # A result without a hash (a version-1 file): not compared, said, and --strict fails it
+    old = r.replace(instance_hash=None)
+    assert verify(inst, old).ok and "instance" in names(verify(inst, old), None)
+    assert not verify(inst, old, strict=True).ok
+
+
+def test_no_solution_with_an_invented_objective_fails(inst):
+    bad = mgc.Result("ilp", "no_solution", objective=5.0, assignment=None, bound=None,
+                     limit="time", instance_hash=inst.content_hash)
+    report = verify(inst, bad)
+    assert not report.ok and "status" in names(report, False)
+    honest = bad.replace(objective=None)
+    assert verify(inst, honest).ok
+    # a relaxation with an objective, a feasible result without a limit
+    lp = mgc.solve(inst, method="lp")
+    assert "status" in names(verify(inst, lp.replace(objective=1.0)), False)
+    ilp = mgc.solve(inst, method="ilp")
+    assert "status" in names(verify(inst, ilp.replace(status="feasible")), False)
 
 
 def test_greedy_two_f_bound_is_checked_by_recomputing_greedy(inst):
     g = mgc.solve(inst, method="greedy")
-    k = inst.n_robots
-    from mgc.solvers.greedy import tie_tolerance
-
-    two_f = g.replace(bound=2 * g.objective + k * tie_tolerance(inst), certificate=None,
+    two_f = g.replace(bound=2 * g.objective * (1 + 1e-15), certificate=None,
                       stats={**g.stats, "bound_from": "2 f(G)"})
     report = verify(inst, two_f, lp=False, enumerate_limit=0)
     assert report.ok and "greedy recomputed" in report.proven_by
@@ -172,7 +216,7 @@ def test_cli(tmp_path, inst, honest, capsys):
     save_result(mgc.solve(inst, method="ilp", fixing=False), ilp)
     assert main(["verify", str(ilp), str(inst_path), "--no-lp", "--enumerate", "0"]) == 0
     assert main(["verify", str(ilp), str(inst_path), "--no-lp", "--enumerate", "0",
-                 "--strict"]) == 1
+                 "--no-resolve"]) == 1
     capsys.readouterr()
 
 
@@ -187,9 +231,11 @@ def test_cli_bad_input(tmp_path, inst, capsys):
     assert err.count("\n") == 2  # one line per error
 
 
-@pytest.mark.parametrize("scale", [1e-12, 1.0, 1e12])
+@pytest.mark.parametrize("scale", [1e-12, 1e-10, 1.0, 1e12])
 def test_checks_are_relative_to_the_data(scale):
-    """A false optimality claim or a bound below the objective fails in any units."""
+    """A false optimality claim, an edited objective or a bound below the objective fails in
+    any units (issue 15: at 1e-10 a 55%-of-optimal greedy passed as optimal, and an objective
+    edited from 1.1e-10 to 5e-10 passed)."""
     inst = mgc.Instance.from_covers([[{0: 1.1 * scale}, {1: 1.0 * scale}], [{0: 1.0 * scale}]],
                                     n_targets=2)
     honest = mgc.solve(inst, method="ilp")
@@ -197,4 +243,39 @@ def test_checks_are_relative_to_the_data(scale):
     false_claim = mgc.Result("greedy", "optimal", objective=1.1 * scale, assignment=(0, 0),
                              bound=1.1 * scale)
     report = verify(inst, false_claim)
-    assert not report.ok and {"bound proven", "optimal (enumeration)"} <= names(report, False)
+    assert not report.ok and {"bound proven", "optimal"} <= names(report, False)
+    g = mgc.solve(inst, method="greedy")
+    assert g.status is mgc.Status.APPROXIMATE
+    edited = verify(inst, g.replace(objective=5 * scale))
+    assert not edited.ok and "objective" in names(edited, False)
+
+
+def test_cli_reports_a_hash_mismatch_and_a_false_claim(tmp_path, inst, capsys):
+    from mgc.generators import generate
+
+    inst_path, other_path = tmp_path / "inst.json", tmp_path / "other.json"
+    mgc.save(inst, inst_path)
+    mgc.save(generate("random", k=6, m=4, n=20, density=0.3, seed=6), other_path)
+    g = mgc.solve(inst, method="greedy")
+    good = tmp_path / "g.json"
+    save_result(g, good)
+    assert main(["verify", str(good), str(other_path)]) == 1
+    assert "content hash mismatch" in capsys.readouterr().out
+    doc = json.loads(good.read_text())
+    doc.update(status="optimal", upper_bound=doc["objective"])
+    doc.pop("certificate")
+    edited = tmp_path / "edited.json"
+    edited.write_text(json.dumps(doc))
+    assert main(["verify", str(edited), str(inst_path), "--enumerate", "0"]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL  optimal" in out and "verification FAILED" in out
+    # an old (version-1) file still loads and verifies, saying the hash was not compared
+    doc = json.loads(good.read_text())
+    doc["version"] = 1
+    doc.pop("instance_hash")
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps(doc))
+    assert main(["verify", str(old), str(inst_path)]) == 0
+    assert "SKIP  instance" in capsys.readouterr().out
+    assert main(["verify", str(old), str(inst_path), "--strict"]) == 1
+    capsys.readouterr()

@@ -1,10 +1,13 @@
-"""``mgc verify RESULT.json INSTANCE.json [--json] [--strict] [--no-lp] [--enumerate N]``.
+"""``mgc verify RESULT.json INSTANCE.json [--json] [--strict] [--no-lp] [--enumerate N]
+[--no-resolve] [--resolve-time-limit S]``.
 
 Checks a result file (``mgc solve ... -o RESULT.json``) against its instance with
-:func:`mgc.verify.verify`: the assignment is feasible, its objective recomputes, the bound is
-not below it, the carried dual certificate proves the bound, and an ``optimal`` status has a
-zero gap. Exit status: 0 when every check passes (skipped checks allowed unless
-``--strict``), 1 when verification fails, 2 for bad input (unreadable files, options).
+:func:`mgc.verify.verify`: the instance's content hash matches the result's, the fields fit
+the status, the assignment is feasible, its objective recomputes, and every claim -- the
+bound, an ``optimal`` status -- is proven by verify itself (a certificate, greedy, the LP,
+enumeration, or an exact re-solve); a claim it cannot prove fails. Exit status: 0 when every
+check passes (an unrecorded instance hash is allowed unless ``--strict``), 1 when
+verification fails, 2 for bad input (unreadable files, options), 4 when a backend fails.
 """
 
 from __future__ import annotations
@@ -12,7 +15,8 @@ from __future__ import annotations
 import argparse
 
 NAME = "verify"
-HELP = "check a result file against its instance (objective, feasibility, bound certificate)"
+HELP = ("check a result file against its instance: hash, fields, objective, and a proof of "
+        "its bound and optimality")
 
 #: Exit status when verification fails (0: verified; 2: bad input, as every command).
 EXIT_FAILED = 1
@@ -23,12 +27,18 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("instance", help="the mgc-instance file it claims to solve")
     parser.add_argument("--json", action="store_true", help="print the report as one JSON object")
     parser.add_argument("--strict", action="store_true",
-                        help="fail when the bound cannot be proven independently")
+                        help="fail when a check cannot be carried out (a result without an "
+                        "instance hash)")
     parser.add_argument("--no-lp", dest="lp", action="store_false",
                         help="do not re-solve the LP relaxation to prove the bound")
     parser.add_argument("--enumerate", type=int, default=None, metavar="N",
                         help="enumerate the assignments when there are at most N "
                         "(default 100000; 0 disables)")
+    parser.add_argument("--no-resolve", dest="resolve", action="store_false",
+                        help="do not re-solve exactly (ilp, the other formulation) to prove a "
+                        "claim nothing cheaper proves; such a claim then fails")
+    parser.add_argument("--resolve-time-limit", type=float, default=None, metavar="S",
+                        help="seconds for that re-solve (default 600)")
     parser.add_argument("--tolerance", type=float, default=None, metavar="TOL",
                         help="relative and absolute slack of every comparison (default 1e-9)")
 
@@ -39,7 +49,8 @@ def run(args: argparse.Namespace) -> int:
     import mgc
     from mgc.errors import InvalidArgumentError
     from mgc.result import load_result
-    from mgc.verify import DEFAULT_ENUMERATE_LIMIT, DEFAULT_TOLERANCE, verify
+    from mgc.verify import (DEFAULT_ENUMERATE_LIMIT, DEFAULT_RESOLVE_TIME_LIMIT,
+                            DEFAULT_TOLERANCE, verify)
 
     if args.enumerate is not None and args.enumerate < 0:
         raise InvalidArgumentError("--enumerate", args.enumerate, "must be >= 0")
@@ -50,6 +61,9 @@ def run(args: argparse.Namespace) -> int:
                     lp=args.lp,
                     enumerate_limit=DEFAULT_ENUMERATE_LIMIT if args.enumerate is None
                     else args.enumerate,
+                    resolve=args.resolve,
+                    resolve_time_limit=DEFAULT_RESOLVE_TIME_LIMIT
+                    if args.resolve_time_limit is None else args.resolve_time_limit,
                     strict=args.strict)
     if args.json:
         doc = report.to_dict()

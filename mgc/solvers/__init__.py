@@ -93,7 +93,9 @@ def solve(instance: Instance, *, method: str | Method | Callable[..., Any] = "gr
     Returns
     -------
     Result
-        ``seconds`` covers the whole call. The status follows the rules of
+        ``seconds`` is the wall time of the method's own work: the record's ``prepare``
+        (imports, compiled code, backend processes) runs before the clock starts. The
+        status follows the rules of
         :mod:`mgc.result` (:func:`~mgc.result.settle_status`): a heuristic whose own proven
         bound meets its objective is reported ``optimal``; ``feasible`` only comes from an
         exact method stopped by a limit.
@@ -111,12 +113,15 @@ def solve(instance: Instance, *, method: str | Method | Callable[..., Any] = "gr
         kwargs["time_limit"] = time_limit
     if record.takes_rng:
         kwargs["rng"] = rng
+    if record.prepare is not None:  # imports and compilation: not the solve's time
+        record.prepare(instance, kwargs)
     t0 = time.perf_counter()
     out = record.function(instance, **kwargs)
     seconds = time.perf_counter() - t0
     result = out if is_builtin(record) else _as_result(instance, record, out)
     result = settle_status(result, record.kind)
-    return result.replace(method=record.name, seconds=seconds)
+    return result.replace(method=record.name, seconds=seconds,
+                          instance_hash=instance.content_hash)
 
 
 def _method_list() -> str:
