@@ -20,10 +20,11 @@ objective / OPT for this instance, typically far above 1 - 1/e (see
 ``benchmarks/results/methods.md``). ``stats["candidates"]`` lists each method's objective,
 bound and seconds and ``stats["winner"]`` names the one returned.
 
-With ``time_limit``, the LP gets what is left after greedy and the first local search; if it
-does not finish, the best of greedy and local search is returned, still ``approximate`` (a
-heuristic's answer) with ``limit`` naming the LP's limit (greedy's 1/2 guarantee still
-holds).
+With ``time_limit``, each part gets what is left, and a part that would start after the
+limit is skipped (``stats["skipped_for_time"]``); if the LP does not finish, the best of the
+others is returned, still ``approximate`` (a heuristic's answer) with ``limit`` naming the
+LP's limit (greedy's 1/2 guarantee still holds). On a terminal a progress bar on standard
+error names the part running.
 
 Running time: greedy + local search + one LP solve + rounding + local search; the LP
 dominates on all but the smallest instances.
@@ -40,6 +41,8 @@ from mgc.solvers.greedy import GUARANTEE as GREEDY
 from mgc.solvers.greedy import greedy
 from mgc.solvers.local_search import METHODS as LOCAL_SEARCHES
 from mgc.solvers.local_search import local_search, non_oblivious_local_search
+from mgc.solvers._prepare import combine, greedy_kernel, highs
+from mgc.solvers._progress import Progress
 from mgc.solvers.registry import Guarantee, Method
 from mgc.solvers.rounding import GUARANTEE as LP_ROUND
 from mgc.solvers.rounding import lp_round
@@ -59,21 +62,51 @@ def best(instance: Instance, *, time_limit: float | None = None,
     t0 = time.perf_counter()
 
     def remaining() -> float | None:
-        return None if time_limit is None else max(1e-3, time_limit - (time.perf_counter() - t0))
+        return None if time_limit is None else time_limit - (time.perf_counter() - t0)
+
+    def out_of_time() -> bool:
+        left = remaining()
+        return left is not None and left <= 0
+
+    def left() -> float | None:
+        r = remaining()
+        return None if r is None else max(1e-3, r)
 
     runs: list[tuple[str, Result]] = []
-    g = greedy(instance)
-    runs.append(("greedy", g))
-    runs.append(("local-search", local_search(instance, start=g, time_limit=remaining())))
-    runs.append(("non-oblivious-local-search+polish",
-                 non_oblivious_local_search(instance, start=g, polish=True,
-                                            time_limit=remaining())))
-    r = lp_round(instance, time_limit=remaining(), lp_options=lp_options)
-    lp_finished = r.limit is None  # otherwise lp-round fell back to greedy
-    if lp_finished:
-        runs.append(("lp-round", r))
-        runs.append(("local-search from lp-round",
-                     local_search(instance, start=r, time_limit=remaining())))
+    skipped: list[str] = []
+    with Progress(5, "best") as progress:
+        progress.start("greedy")
+        g = greedy(instance)
+        runs.append(("greedy", g))
+        steps = [
+            ("local-search", lambda: local_search(instance, start=g, time_limit=left())),
+            ("non-oblivious-local-search+polish",
+             lambda: non_oblivious_local_search(instance, start=g, polish=True,
+                                                time_limit=left())),
+            ("lp-round", lambda: lp_round(instance, time_limit=left(), lp_options=lp_options)),
+        ]
+        r: Result | None = None
+        for name, run in steps:
+            progress.step(name)
+            if out_of_time():
+                skipped.append(name)
+                continue
+            out = run()
+            if name == "lp-round":
+                r = out
+            else:
+                runs.append((name, out))
+        lp_finished = r is not None and r.limit is None  # otherwise lp-round fell back to greedy
+        progress.step("local search from lp-round")
+        if lp_finished:
+            assert r is not None
+            runs.append(("lp-round", r))
+            if out_of_time():
+                skipped.append("local-search from lp-round")
+            else:
+                runs.append(("local-search from lp-round",
+                             local_search(instance, start=r, time_limit=left())))
+        progress.step()
     # Only bounds this function computed count: local_search was given Result starts, so its
     # bound is B(its final coverage), and greedy's and the LP's are taken from their results.
     winner_name, winner = max(runs, key=lambda nr: nr[1].objective)  # first maximum on ties
@@ -90,10 +123,12 @@ def best(instance: Instance, *, time_limit: float | None = None,
         "candidates": [{"method": name, "objective": res.objective, "bound": res.bound,
                         "seconds": res.seconds} for name, res in runs],
     }
-    if lp_finished:
+    if lp_finished and r is not None:
         stats["lp_bound"] = r.stats["lp_bound"]
         stats["guarantee_factor"] = r.stats["guarantee_factor"]
-    limit = None if lp_finished else (r.limit or "time")
+    if skipped:
+        stats["skipped_for_time"] = skipped
+    limit = None if lp_finished else ((r.limit if r is not None else None) or "time")
     message = (f"best of {', '.join(n for n, _ in runs)}: {winner_name} wins; "
                f"certified ratio objective/bound = {ratio:.6f}")
     return Result(method="best", status=Status.APPROXIMATE, objective=winner.objective,
@@ -113,5 +148,6 @@ METHODS = (
     Method("best", best, "heuristic", GUARANTEE,
            "the best of greedy, local search, non-oblivious search and lp-round (and local "
            "search from it), with the LP's certified bound: a proven ratio without an ILP",
-           option_help={"lp_options": "HiGHS options for the LP (see lp-round)"}),
+           option_help={"lp_options": "HiGHS options for the LP (see lp-round)"},
+           version="2", prepare=combine(greedy_kernel, highs)),
 )
