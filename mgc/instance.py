@@ -39,7 +39,8 @@ import numpy as np
 from mgc._csr import concat_ranges, row_of_entries
 from mgc.errors import InvalidArgumentError, InvalidInstanceError
 
-__all__ = ["Instance", "MAX_TARGETS", "memory_budget_bytes", "check_fits"]
+__all__ = ["Instance", "MAX_TARGETS", "MAX_TOTAL_QUALITY", "max_total_quality",
+           "memory_budget_bytes", "check_fits"]
 
 #: Largest number of targets (target indices are stored as int32).
 MAX_TARGETS = 2**31 - 1
@@ -128,16 +129,45 @@ def _canonical_meta(meta: Mapping[str, Any] | None) -> str:
         raise InvalidInstanceError("meta", meta, f"must be JSON-serialisable: {exc}") from None
 
 
+#: The largest sum of all stored qualities an instance may have (the dynamic range mgc
+#: accepts). Every number a solver forms -- a value, a gain, a bound B(w), a prefix bound,
+#: twice the greedy value -- is at most (k + 2) times this sum, so it stays finite (float64
+#: ends at 1.8e308) for up to 10^8 robots; beyond that the limit is 1e308 / (k + 2). Inside an
+#: instance, qualities may differ by any factor: solvers normalise by the largest one, and
+#: every tolerance is relative (tests cover ratios of 1e30 between qualities).
+MAX_TOTAL_QUALITY = 1e300
+
+
 def _quality_error(field: str, value: Any) -> InvalidInstanceError:
     return InvalidInstanceError(field, value, "quality must be a finite number >= 0")
 
 
-def _check_qualities(field_of: Any, data: np.ndarray, raw: Any = None) -> None:
-    """Raise for the first non-finite or negative entry; ``field_of(k)`` names entry k."""
+def max_total_quality(n_robots: int) -> float:
+    """The largest sum of qualities an instance with ``n_robots`` robots may have."""
+    return min(MAX_TOTAL_QUALITY, 1e308 / (n_robots + 2))
+
+
+def _check_qualities(field_of: Any, data: np.ndarray, n_robots: int = 1) -> None:
+    """Raise for the first non-finite or negative entry (``field_of(k)`` names entry k), or
+    for qualities whose sum exceeds :func:`max_total_quality`."""
     bad = ~np.isfinite(data) | (data < 0)
     if bad.any():
         k = int(np.flatnonzero(bad)[0])
         raise _quality_error(field_of(k), float(data[k]))
+    limit = max_total_quality(n_robots)
+    big = data > limit
+    if big.any():
+        k = int(np.flatnonzero(big)[0])
+        raise InvalidInstanceError(field_of(k), float(data[k]),
+                                   f"quality must be at most {limit:g} (the sum of all "
+                                   "qualities must stay below it so that every sum a solver "
+                                   "forms is finite)")
+    with np.errstate(over="ignore"):
+        total = float(np.sum(data))
+    if not total <= limit:
+        raise InvalidInstanceError("qualities", total,
+                                   f"their sum must be at most {limit:g}, so that every sum a "
+                                   "solver forms is finite: scale them down")
 
 
 class Instance:
@@ -274,7 +304,7 @@ class Instance:
             raise InvalidInstanceError(
                 field_of(k), int(indices[k]), f"target index out of range [0, {n_targets})"
             )
-        _check_qualities(field_of, data)
+        _check_qualities(field_of, data, int(offsets.size) - 1)
         # Sort indices within rows and reject duplicates.
         order = np.lexsort((indices, row))
         indices = indices[order]

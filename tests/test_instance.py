@@ -9,6 +9,7 @@ import pytest
 
 import mgc
 from mgc.errors import InvalidArgumentError, InvalidInstanceError
+from mgc.instance import Instance
 
 
 def small() -> mgc.Instance:
@@ -166,3 +167,39 @@ def test_cached_facts_match_a_direct_count():
     for arr in (inst.entry_candidate, inst.entry_robot, inst.robots_per_target,
                 inst.shared_targets, *inst.target_robot_pairs):
         assert not arr.flags.writeable
+
+
+# ------------------------------------------------------------------ the dynamic range
+def test_qualities_whose_sum_would_overflow_are_refused():
+    """Issue 11/15: qualities of 1e308 made greedy's kernel index out of bounds (SIGSEGV);
+    the loader refuses them with one line naming the field and value."""
+    from mgc.instance import MAX_TOTAL_QUALITY
+
+    with pytest.raises(InvalidInstanceError, match=r"robots\[0\].trajectories\[0\].covers = 1e\+308"):
+        Instance.from_covers([[{0: 1e308}]], n_targets=1)
+    with pytest.raises(InvalidInstanceError, match="qualities = .*their sum must be at most 1e\\+300"):
+        Instance.from_covers([[{0: 6e299, 1: 6e299}]], n_targets=2)
+    ok = Instance.from_covers([[{0: 4e299, 1: 4e299}], [{0: 1e-300}]], n_targets=2)
+    assert ok.total_weight <= MAX_TOTAL_QUALITY
+    with pytest.raises(InvalidInstanceError, match="qualities"):
+        Instance.from_dense(np.full((2, 2, 2), 3e299))
+
+
+def test_the_limit_applies_to_files(tmp_path):
+    import json
+
+    import mgc
+
+    path = tmp_path / "huge.json"
+    path.write_text(json.dumps({"format": "mgc-instance", "version": 1, "n_targets": 1,
+                                "robots": [{"trajectories": [{"covers": [[0, 1e308]]}]}]}))
+    with pytest.raises(InvalidInstanceError, match="huge.json.*covers = 1e\\+308"):
+        mgc.load(path)
+
+
+def test_exact_grid():
+    assert Instance.from_covers([[{0: 1.0, 1: 3.0}], [{0: 0.5}]], n_targets=2).exact_grid > 0
+    assert Instance.from_covers([[{0: 0.1, 1: 0.2}], [{2: 0.3}]], n_targets=3).exact_grid == 0.0
+    # a single quality is a multiple of its own ulp: its sums (itself) are exact
+    assert Instance.from_covers([[{0: 0.1}]], n_targets=1).exact_grid > 0
+    assert Instance.from_covers([[{}]], n_targets=1).exact_grid == 1.0

@@ -20,7 +20,7 @@ import numpy as np
 
 from mgc.errors import InvalidArgumentError
 from mgc.generators._common import csr_from_rows, generator_meta, resolve_rng, round_qualities
-from mgc.instance import Instance, check_fits
+from mgc.instance import Instance, check_fits, max_total_quality
 from mgc.validation import check_bool, check_choice, check_float, check_int, check_probability
 
 __all__ = ["random_instance", "QUALITY_DISTRIBUTIONS"]
@@ -61,7 +61,9 @@ def random_instance(
         Distribution of a covered target's quality: uniform on (0, scale]; an integer
         uniform in 1..scale (many ties); exponential with mean ``scale``.
     scale : float > 0
-        Size of the qualities (an integer >= 1 for ``"integer"``).
+        Size of the qualities (an integer >= 1 for ``"integer"``); ``k m n scale`` must be
+        at most :data:`mgc.instance.MAX_TOTAL_QUALITY` (1e300), so that the qualities' sum
+        is (see :func:`mgc.instance.max_total_quality`).
     variable_m : bool
         If true, robot j gets m_j uniform in 1..m trajectories instead of exactly m.
     decimals : int or None
@@ -85,6 +87,11 @@ def random_instance(
         raise InvalidArgumentError("scale", scale, "must be an integer >= 1 for quality 'integer'")
     if quality == "integer" and scale < 1:
         raise InvalidArgumentError("scale", scale, "must be an integer >= 1 for quality 'integer'")
+    if weighted and scale * k * m * max(n, 1) > max_total_quality(k):
+        # the qualities' sum could pass the limit Instance enforces: refuse the parameter
+        raise InvalidArgumentError(
+            "scale", scale, f"with k m n = {k * m * max(n, 1)} qualities of up to this size their "
+            f"sum could exceed {max_total_quality(k):g}, the largest mgc accepts")
     if decimals is not None:
         decimals = check_int("decimals", decimals, minimum=0, maximum=15)
     # Refuse sizes that cannot fit before allocating anything (expected qualities: k m n density).

@@ -102,3 +102,19 @@ def test_bad_parameters(kwargs, field):
     with pytest.raises(InvalidArgumentError) as info:
         random_instance(**kwargs)
     assert info.value.field == field
+
+
+def test_scale_that_would_overflow_is_refused():
+    """Issue 11: --scale 1e308 built an instance whose sums overflow; the generator refuses
+    the parameter, naming it."""
+    import pytest
+
+    from mgc.errors import InvalidArgumentError
+    from mgc.generators import random_instance
+
+    with pytest.raises(InvalidArgumentError, match=r"scale = 1e\+308"):
+        random_instance(10, 5, 40, scale=1e308, rng=1)
+    with pytest.raises(InvalidArgumentError, match="scale"):
+        random_instance(10, 5, 40, scale=1e298, rng=1)
+    assert random_instance(10, 5, 40, scale=1e290, rng=1).total_weight < 1e300
+    assert random_instance(10, 5, 40, scale=1e308, weighted=False, rng=1).total_weight == 40
