@@ -106,6 +106,22 @@ class _Worker:
             [sys.executable, "-m", "mgc.solvers._worker"], stdin=subprocess.PIPE,
             stdout=subprocess.PIPE, env=env, close_fds=True)
 
+        self.ready = False
+
+    def wait_ready(self, seconds: float) -> bool:
+        """Wait up to ``seconds`` for the worker's ready message (True when it came)."""
+        import select
+
+        from mgc.solvers._worker import read_message
+
+        if not self.ready:
+            stdout = self.process.stdout
+            assert stdout is not None
+            ready, _, _ = select.select([stdout], [], [], max(0.0, seconds))
+            if ready and read_message(stdout) is not None:
+                self.ready = True
+        return self.ready
+
     def alive(self) -> bool:
         return self.process.poll() is None
 
@@ -150,7 +166,7 @@ def prepare_child() -> None:
     """Start the worker process (which imports cvxpy) now, so that a time-limited solve does
     not spend its limit on that (called before the clock of a solve starts)."""
     with _WORKER_LOCK:
-        _worker()
+        _worker().wait_ready(120.0)
 
 
 def run_in_child(function: Callable[..., Any], args: tuple, kwargs: dict[str, Any],
@@ -169,6 +185,12 @@ def run_in_child(function: Callable[..., Any], args: tuple, kwargs: dict[str, An
     end = time.monotonic() + max(0.0, seconds) + GRACE
     with _WORKER_LOCK:
         worker = _worker()
+        if not worker.wait_ready(end - time.monotonic()):
+            if not worker.alive():
+                code = worker.process.poll()
+                _stop_worker()
+                raise SolverError(f"the backend worker process did not start (exit code {code})")
+            return False, None  # still importing: the next call finds it ready
         stdin, stdout = worker.process.stdin, worker.process.stdout
         assert stdin is not None and stdout is not None
         failed: list[BaseException] = []

@@ -1,6 +1,7 @@
 """The backend worker process: ``python -m mgc.solvers._worker`` (see :mod:`mgc.solvers._deadline`).
 
-It imports cvxpy once, then answers requests on its standard input until it closes: each
+It imports cvxpy once, says ``("ready", pid)``, then answers requests on its standard
+input until it closes: each
 request is a length-prefixed pickle ``(module, function, args, kwargs)``, each answer a
 length-prefixed pickle ``("ok", value)`` or ``("error", exception)``. File descriptor 1 is
 pointed at /dev/null (HiGHS prints a banner there); the answers go to a copy of it.
@@ -42,6 +43,7 @@ def main() -> int:  # pragma: no cover - runs in the worker process
     requests = sys.stdin.buffer
     for name in ("mgc.solvers.cvxpy_backend", "cvxpy"):
         importlib.import_module(name)
+    write_message(answers, ("ready", os.getpid()))
     while True:
         request = read_message(requests)
         if request is None:

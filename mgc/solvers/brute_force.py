@@ -18,6 +18,7 @@ from mgc.errors import ProblemTooLargeError
 from mgc.instance import Instance
 from mgc.objective import dual_bound, evaluate
 from mgc.result import Result, Status
+from mgc.solvers._progress import Progress
 from mgc.solvers.registry import Guarantee, Method, one
 from mgc.validation import check_int
 
@@ -51,10 +52,12 @@ def brute_force(instance: Instance, *, time_limit: float | None = None,
     chunk = max(1, _CHUNK_ELEMENTS // max(1, k * n))
     best_value, best_index = -np.inf, 0
     limit = None
+    progress = Progress(total, "brute-force", unit="assignment")  # on a terminal only
     for start in range(0, total, chunk):
         if time_limit is not None and start and time.perf_counter() - t0 > time_limit:
             limit = "time"
             break
+        progress.step(n=min(chunk, total - start))
         idx = np.arange(start, min(total, start + chunk), dtype=np.int64)
         digits = (idx[:, None] // radix[None, :]) % np.asarray(counts)[None, :]
         rows = digits + offsets[None, :]
@@ -62,6 +65,7 @@ def brute_force(instance: Instance, *, time_limit: float | None = None,
         i = int(np.argmax(values))
         if values[i] > best_value:
             best_value, best_index = float(values[i]), int(idx[i])
+    progress.close()
     assignment = tuple(int(best_index // radix[j] % counts[j]) for j in range(k))
     objective = evaluate(instance, assignment)
     if limit is not None:

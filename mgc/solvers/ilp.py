@@ -69,6 +69,7 @@ from mgc.solvers.formulation import KINDS, Formulation, build
 from mgc.solvers.greedy import greedy
 from mgc.errors import SolverError
 from mgc.solvers._deadline import abandoned_threads
+from mgc.solvers._progress import Progress
 from mgc.solvers.highs import UNIT_ROUNDOFF, BackendAnswer, check_options
 from mgc.solvers.lp import backend, choose_lp_options, relaxation, setup_seconds
 from mgc.solvers._prepare import combine, cvxpy, greedy_kernel, highs
@@ -453,11 +454,20 @@ def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: floa
     run = _Run(instance, backend_name, check_choice("formulation", formulation, KINDS), options,
                time_limit)
     check_options(options)  # HiGHS options, whichever path (cvxpy's MIP solver is HiGHS)
-    _greedy_seed(run)
-    if fixing and _lp_bound(run):
-        _support_incumbent(run)
-        _lagrangian_fixing(run)
-    _final_mip(run, warm_start)
+    with Progress(4 if fixing else 2, method) as progress:  # a bar on a terminal only
+        progress.start("greedy")
+        _greedy_seed(run)
+        if fixing:
+            progress.step("LP relaxation")
+            if _lp_bound(run):
+                progress.step("MIP on the LP's support")
+                _support_incumbent(run)
+                _lagrangian_fixing(run)
+            else:
+                progress.step()
+        progress.step("MIP")
+        _final_mip(run, warm_start)
+        progress.step()
     return _assemble(run, method, fixing)
 
 

@@ -73,6 +73,7 @@ from mgc.instance import Instance
 from mgc._csr import concat_ranges, row_positions
 from mgc.objective import coverage, dual_bound, evaluate
 from mgc.result import Result, Status
+from mgc.solvers._progress import Progress
 from mgc.solvers.registry import Guarantee, Method, half, one_minus_inv_e
 from mgc.validation import check_bool, check_choice, check_int
 
@@ -256,17 +257,19 @@ def _run_passes(one_pass, max_passes: int, deadline: float | None) -> tuple[int,
     """Call ``one_pass()`` (returns ``(improved, out_of_time)``) until no pass improves, the
     pass cap or the deadline; return ``(passes, limit, local_optimum)``."""
     passes = 0
-    while True:
-        if passes >= max_passes:
-            return passes, "passes", False
-        if deadline is not None and time.perf_counter() > deadline:
-            return passes, "time", False
-        passes += 1
-        improved, out_of_time = one_pass()
-        if out_of_time:
-            return passes, "time", False
-        if not improved:
-            return passes, None, True
+    with Progress(None, "local search", unit="pass") as progress:  # on a terminal only
+        while True:
+            if passes >= max_passes:
+                return passes, "passes", False
+            if deadline is not None and time.perf_counter() > deadline:
+                return passes, "time", False
+            passes += 1
+            improved, out_of_time = one_pass()
+            progress.step()
+            if out_of_time:
+                return passes, "time", False
+            if not improved:
+                return passes, None, True
 
 
 def _out_of_time(deadline: float | None) -> bool:
