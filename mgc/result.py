@@ -181,7 +181,8 @@ class Result:
     bound : float or None
         A proven upper bound on the optimum, or None when the method has none.
     seconds : float
-        Wall-clock time of the whole call.
+        Wall-clock time of the solve: :func:`mgc.solve` times the method's own work, after
+        its preparation (imports, compiled code, backend processes; ``Method.prepare``).
     message : str
         A human summary; the backend's raw status words where there is a backend.
     limit : str or None

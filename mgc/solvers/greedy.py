@@ -214,11 +214,25 @@ def _exact_sign_py(indptr, indices, data, cov, a, b):  # pragma: no cover - comp
     return 0
 
 
+def _robot_range_py(j, offsets, gains, ops, rowsum, err, hi, lo):  # pragma: no cover - compiled
+    """Robot j's largest upper value max(g~ + e) into hi[j], largest lower value into lo[j]."""
+    h, low = -1.0, -1.0
+    for c in range(offsets[j], offsets[j + 1]):
+        ec = err * ops[c] * rowsum[c]
+        if gains[c] + ec > h:
+            h = gains[c] + ec
+        if gains[c] - ec > low:
+            low = gains[c] - ec
+    hi[j] = h
+    lo[j] = low
+
+
 # The kernel calls these through module globals: plain Python functions until
 # _compiled_kernel() rebinds them to their numba versions (numba resolves globals when it
 # compiles, and a function passed as an argument would defeat its on-disk cache).
 _gain_terms = _gain_terms_into
 _exact_sign = _exact_sign_py
+_robot_range = _robot_range_py
 
 
 def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, robot_of,
@@ -248,15 +262,7 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
     hi = np.zeros(k)
     lo = np.zeros(k)
     for j in range(k):
-        h, low = -1.0, -1.0
-        for c in range(offsets[j], offsets[j + 1]):
-            ec = err * ops[c] * rowsum[c]
-            if gains[c] + ec > h:
-                h = gains[c] + ec
-            if gains[c] - ec > low:
-                low = gains[c] - ec
-        hi[j] = h
-        lo[j] = low
+        _robot_range(j, offsets, gains, ops, rowsum, err, hi, lo)
     cov = np.zeros(n_targets)
     is_open = np.ones(k, dtype=np.bool_)
     dirty = np.zeros(k, dtype=np.bool_)
@@ -327,15 +333,7 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
         for d in range(n_dirty):
             j = dirty_list[d]
             dirty[j] = False
-            h, low = -1.0, -1.0
-            for c in range(offsets[j], offsets[j + 1]):
-                ec = err * ops[c] * rowsum[c]
-                if gains[c] + ec > h:
-                    h = gains[c] + ec
-                if gains[c] - ec > low:
-                    low = gains[c] - ec
-            hi[j] = h
-            lo[j] = low
+            _robot_range(j, offsets, gains, ops, rowsum, err, hi, lo)
     counters[0] = updates
     counters[1] = exact
     if f_up > 0.0 and not exact_data:
@@ -350,7 +348,7 @@ _COMPILED_NOTE = ""
 def _compiled_kernel() -> Any:
     """The numba-compiled kernel, compiled once and cached on disk when a cache directory is
     writable (the Python function without numba)."""
-    global _COMPILED, _COMPILED_NOTE, _gain_terms, _exact_sign
+    global _COMPILED, _COMPILED_NOTE, _gain_terms, _exact_sign, _robot_range
     if _COMPILED is None:
         try:
             import numba
@@ -358,14 +356,15 @@ def _compiled_kernel() -> Any:
             _COMPILED = _greedy_kernel
             _COMPILED_NOTE = "numba is not installed: the kernel runs interpreted"
             return _COMPILED
+        helpers = (_gain_terms_into, _exact_sign_py, _robot_range_py)
         try:
             jit = numba.njit(cache=True, nogil=True)
-            parts = (jit(_gain_terms_into), jit(_exact_sign_py))
+            parts = tuple(jit(f) for f in helpers)
         except RuntimeError as exc:  # no writable cache directory: compile in memory
             jit = numba.njit(cache=False, nogil=True)
-            parts = (jit(_gain_terms_into), jit(_exact_sign_py))
+            parts = tuple(jit(f) for f in helpers)
             _COMPILED_NOTE = f"numba cannot cache the kernel ({exc}); compiled in memory"
-        _gain_terms, _exact_sign = parts
+        _gain_terms, _exact_sign, _robot_range = parts
         _COMPILED = jit(_greedy_kernel)
     return _COMPILED
 
