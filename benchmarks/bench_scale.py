@@ -6,8 +6,10 @@ factors where the rescaling is exact, arbitrary factors on generic continuous da
 
 * invariance: the same assignment, status and limit as at c = 1, the objective and the bound
   scaled by c (exactly for powers of two, to 1e-12 for short mantissas, to 1e-9 otherwise);
-* soundness against brute force at every scale: objective <= OPT <= bound, an ``optimal``
-  status only at OPT (relative 1e-9), greedy and lazy-greedy at least OPT / 2 with no slack.
+* soundness against brute force at every scale, in exact arithmetic on the float data:
+  OPT <= bound, an ``optimal`` status only at OPT (relative 1e-9), greedy and lazy-greedy at
+  least OPT / 2 with no slack. (A float64 objective is a rounded sum and may sit an ulp
+  above the exact value; bounds are rounded up, so they are compared with the exact OPT.)
 
 Families: ``weighted`` (uniform qualities), ``integer`` (1..3, many exact ties), ``traps``
 (weighted and unweighted greedy traps, lp-gap, issue 15's near-tie trap), ``mixed``
@@ -21,6 +23,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -92,6 +95,20 @@ def families(per: int) -> dict[str, list[mgc.Instance]]:
     }
 
 
+def exact_value(inst: mgc.Instance, assignment) -> Fraction:
+    """f(assignment) in exact arithmetic on the float64 data."""
+    return sum(map(Fraction, mgc.coverage(inst, assignment).tolist()), Fraction(0))
+
+
+def exact_optimum(inst: mgc.Instance) -> Fraction:
+    """The optimum in exact arithmetic: every assignment evaluated exactly (the float
+    evaluation brute force ranks by can misorder assignments within an ulp)."""
+    import itertools
+
+    ranges = [range(int(m)) for m in inst.trajectory_counts]
+    return max(exact_value(inst, list(a)) for a in itertools.product(*ranges))
+
+
 def _close(a: float | None, b: float | None, rel: float) -> bool:
     if a is None or b is None:
         return a is b
@@ -110,15 +127,18 @@ def check(method: str, family: str, inst: mgc.Instance, opt: float, ref: mgc.Res
         out.append(f"objective {r.objective!r} vs {ref.objective!r} * c")
     if not _close(r.bound, None if ref.bound is None else ref.bound * c, rel[1]):
         out.append(f"bound {r.bound!r} vs {ref.bound!r} * c")
-    opt_c = mgc.solve(scaled(inst, c), method="brute-force").objective
-    if r.bound is not None and r.bound < opt_c:
-        out.append(f"bound {r.bound!r} below OPT {opt_c!r}")
-    if r.objective is not None and r.objective > opt_c * (1 + 1e-15):
-        out.append(f"objective {r.objective!r} above OPT {opt_c!r}")
-    if r.status is mgc.Status.OPTIMAL and r.objective < opt_c * (1 - OPTIMALITY_TOLERANCE):
-        out.append(f"optimal at {r.objective!r} < OPT {opt_c!r}")
-    if method in ("greedy", "lazy-greedy") and 2 * r.objective < opt_c:
-        out.append(f"greedy {r.objective!r} < OPT/2 ({opt_c!r})")
+    # Soundness in exact arithmetic: objectives are float64 sums (rounded to nearest, so one
+    # can sit an ulp above the exact value), bounds are rounded up.
+    sc = scaled(inst, c)
+    opt_c = exact_optimum(sc)
+    if r.bound is not None and Fraction(r.bound) < opt_c:
+        out.append(f"bound {r.bound!r} below OPT {float(opt_c)!r}")
+    if r.assignment is not None:
+        value = exact_value(sc, r.assignment)
+        if r.status is mgc.Status.OPTIMAL and value < opt_c * (1 - Fraction(OPTIMALITY_TOLERANCE)):
+            out.append(f"optimal at {r.objective!r} < OPT {float(opt_c)!r}")
+        if method in ("greedy", "lazy-greedy") and 2 * value < opt_c:
+            out.append(f"greedy {r.objective!r} < OPT/2 ({float(opt_c)!r})")
     return [f"{method} {family} x {c!r}: {p}" for p in out]
 
 

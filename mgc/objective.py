@@ -40,6 +40,7 @@ from mgc.instance import Instance
 
 __all__ = [
     "evaluate",
+    "value_upper",
     "coverage",
     "coverage_of_candidates",
     "row_entries",
@@ -52,8 +53,13 @@ __all__ = [
     "compare_gains",
     "sum_up",
     "best_candidates",
+    "gain_errors",
     "UNIT_ROUNDOFF",
 ]
+
+
+#: The unit roundoff of float64 (half the distance from 1 to the next float).
+UNIT_ROUNDOFF = 2.0 ** -53
 
 
 def row_entries(instance: Instance, candidates: Any) -> np.ndarray:
@@ -93,6 +99,21 @@ def evaluate(instance: Instance, assignment: Any) -> float:
     return value_of_coverage(coverage(instance, assignment))
 
 
+def value_upper(instance: Instance, value: float) -> float:
+    """An upper bound on the exact value of an assignment whose float64 value is ``value``.
+
+    :func:`evaluate` sums n nonnegative floats, which errs by at most (n - 1) u of the sum
+    (u = 2^-53): the exact value is at most ``value (1 + 2.02 n u)``, rounded up -- and is
+    ``value`` itself when the data's sums are exact (:attr:`mgc.Instance.exact_grid`). A
+    bound that only a solver's tolerance puts at the incumbent is raised to this, never to
+    the rounded ``value``, which may sit below the exact one.
+    """
+    if instance.exact_grid > 0 or value <= 0:
+        return value
+    return math.nextafter(value * (1.0 + 2.02 * UNIT_ROUNDOFF * (instance.n_targets + 1)),
+                          math.inf)
+
+
 def marginal_gains(instance: Instance, cov: np.ndarray, candidates: Any = None) -> np.ndarray:
     """gain(c | S) = sum_i (q_ci - cov_i)^+ for every candidate (or the listed ``candidates``).
 
@@ -121,10 +142,6 @@ def marginal_gains(instance: Instance, cov: np.ndarray, candidates: Any = None) 
 def robot_best_gains(instance: Instance, gains: np.ndarray) -> np.ndarray:
     """``(n_robots,)`` max over each robot's candidates of ``gains`` (one value per candidate)."""
     return np.maximum.reduceat(np.asarray(gains, dtype=np.float64), instance.offsets[:-1])
-
-
-#: The unit roundoff of float64 (half the distance from 1 to the next float).
-UNIT_ROUNDOFF = 2.0 ** -53
 
 
 # ---------------------------------------------------------------------------- exact sums
@@ -181,20 +198,42 @@ def sum_up(terms: Any) -> float:
     return math.nextafter(r, math.inf) if math.fsum(values) > 0 else r
 
 
+def gain_errors(instance: Instance, gains: Any, candidates: Any = None, *,
+                exact: bool = False) -> np.ndarray:
+    """A rigorous bound on ``|g - gain(c)|`` for float gains g from :func:`marginal_gains`
+    (of every candidate, or of the listed ``candidates``).
+
+    Each of a row's ``len`` terms ``(q - cov)^+`` is rounded once and their sum ``len - 1``
+    times, all nonnegative: the error is at most ``(2 len - 1) u`` times the exact gain, so
+    ``2.02 len u g`` bounds it (u = 2^-53). ``exact``: the data and ``cov`` lie on
+    :attr:`mgc.Instance.exact_grid`, so the float gains are exact (zeros are returned).
+    """
+    g = np.asarray(gains, dtype=np.float64)
+    if exact:
+        return np.zeros_like(g)
+    indptr = instance.indptr
+    if candidates is None:
+        lengths = np.diff(indptr)
+    else:
+        c = np.asarray(candidates, dtype=np.int64)
+        lengths = indptr[c + 1] - indptr[c]
+    return 2.02 * UNIT_ROUNDOFF * lengths * g
+
+
 def best_candidates(instance: Instance, cov: np.ndarray,
                     gains: np.ndarray | None = None) -> np.ndarray:
     """``(n_robots,)`` for each robot its candidate of largest *exact* gain given ``cov``
     (the lowest index among exact ties).
 
-    Float gains (:func:`marginal_gains`, each within relative ``2.02 len u`` of the exact
-    gain of a row of ``len`` entries) select the contenders; the exact comparison
+    Float gains (:func:`marginal_gains`, within :func:`gain_errors` of the exact ones)
+    select the contenders; the exact comparison
     (:func:`compare_gains`) decides among them, so the choice never depends on rounding.
     ``gains`` may pass the float gains already computed.
     """
     cov = np.asarray(cov, dtype=np.float64)
     g = marginal_gains(instance, cov) if gains is None else np.asarray(gains, dtype=np.float64)
     offsets = instance.offsets
-    err = 2.02 * UNIT_ROUNDOFF * np.diff(instance.indptr) * g
+    err = gain_errors(instance, g)
     floor = np.maximum.reduceat(g - err, offsets[:-1])
     contender = g + err >= floor[instance.robot_of]
     first = np.maximum.reduceat(np.where(contender, -np.arange(g.size), -g.size),

@@ -222,11 +222,11 @@ class _Proofs:
     def _enumerate(self) -> None:
         from mgc.solvers.brute_force import brute_force
 
-        opt = brute_force(self.instance, max_assignments=self.n_assign).objective
-        self.optimum = opt
+        r = brute_force(self.instance, max_assignments=self.n_assign)
+        self.optimum = r.objective
         source = f"enumeration of all {self.n_assign} assignments"
-        self.bounds.append((opt, source))
-        self.feasible.append((opt, source))
+        self.bounds.append((r.bound, source))  # the optimum, rounded up
+        self.feasible.append((r.objective, source))
 
     def _resolve(self) -> None:
         from mgc.solvers.ilp import ilp

@@ -4,7 +4,9 @@ Time O(prod_j m_j * k * n) in vectorised chunks; it refuses (``ProblemTooLargeEr
 ``prod_j m_j`` exceeds ``max_assignments`` (default :data:`MAX_ASSIGNMENTS` = 10^6), so it can
 never run for hours by accident; at a ``time_limit`` it returns the best assignment seen so far
 (status ``feasible``, bound = the trivial B(0)). Among optimal assignments it returns the lexicographically
-smallest (robot 0's trajectory index most significant).
+smallest (robot 0's trajectory index most significant). The bound is the largest value
+found, widened by the rounding of the float sums (exact on integer and other exact-grid data),
+so it is at least the exact optimum.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import numpy as np
 
 from mgc.errors import ProblemTooLargeError
 from mgc.instance import Instance
-from mgc.objective import dual_bound, evaluate
+from mgc.objective import dual_bound, evaluate, value_upper
 from mgc.result import Result, Status
 from mgc.solvers._progress import Progress
 from mgc.solvers.registry import Guarantee, Method, one
@@ -75,7 +77,8 @@ def brute_force(instance: Instance, *, time_limit: float | None = None,
                       message=f"time limit after {start} of {total} assignments", limit=limit,
                       stats={"assignments": start})
     return Result(method="brute-force", status=Status.OPTIMAL, objective=objective,
-                  assignment=assignment, bound=objective, seconds=time.perf_counter() - t0,
+                  assignment=assignment, bound=value_upper(instance, max(objective, best_value)),
+                  seconds=time.perf_counter() - t0,
                   message=f"enumerated {total} assignments", stats={"assignments": total})
 
 

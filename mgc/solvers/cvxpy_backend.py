@@ -16,14 +16,14 @@ import numpy as np
 
 from mgc.errors import InvalidArgumentError, SolverError
 from mgc.solvers.formulation import Formulation
-from mgc.solvers.highs import DEFAULT_MIP_OPTIONS, BackendAnswer, load_highspy, unscale_bound
+from mgc.solvers.highs import DEFAULT_MIP_OPTIONS, BackendAnswer, load_highspy, mip_bound
 
 __all__ = ["solve_cvxpy", "CVXPY_STATUS", "MIP_OPTIONS"]
 
-#: HiGHS options of a MIP through cvxpy. cvxpy reports HiGHS's objective but not its dual
-#: bound, so the bound is taken as the objective plus the gap HiGHS may stop at (see
-#: ``solve_cvxpy``); a gap 10x below mgc's 1e-9 keeps that bound within it.
-MIP_OPTIONS: dict[str, Any] = {**DEFAULT_MIP_OPTIONS, "mip_rel_gap": 1e-10}
+#: HiGHS options of a MIP through cvxpy: mgc's (:data:`~mgc.solvers.highs.DEFAULT_MIP_OPTIONS`).
+#: cvxpy reports HiGHS's objective but not its dual bound, so the bound is the objective
+#: plus the gaps HiGHS may stop at (:func:`~mgc.solvers.highs.mip_bound`).
+MIP_OPTIONS: dict[str, Any] = dict(DEFAULT_MIP_OPTIONS)
 
 #: cvxpy status -> (finished, limit)
 CVXPY_STATUS: dict[str, tuple[bool, str | None]] = {
@@ -152,11 +152,10 @@ def _solve_here(
     if finished and problem.value is not None:
         if integer:
             # cvxpy exposes no MIP dual bound; HiGHS stopped at its relative and absolute
-            # gaps, so its bound is at most this much above its objective.
-            rel = float(opts.get("mip_rel_gap", 0.0))
-            gap = float(opts.get("mip_abs_gap", 0.0))
-            unit = max(float(problem.value), 0.0)
-            dual_bound = unscale_bound(form, unit + max(2.0 * rel * unit, gap))
+            # gaps, so OPT is at most this much above its objective.
+            dual_bound = mip_bound(form, max(float(problem.value), 0.0),
+                                   float(opts.get("mip_rel_gap", 1e-4)),
+                                   float(opts.get("mip_abs_gap", 1e-6)))
             stats["dual_bound_from"] = ("HiGHS's objective plus its gap tolerances (cvxpy "
                                         "reports no MIP dual bound)")
         else:

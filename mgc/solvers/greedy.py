@@ -82,7 +82,7 @@ import numpy as np
 
 from mgc.instance import Instance
 from mgc.objective import (UNIT_ROUNDOFF, compare_gains, coverage_of_candidates, dual_bound,
-                           evaluate, marginal_gains)
+                           evaluate, gain_errors, marginal_gains)
 from mgc.result import Result, Status
 from mgc.solvers.registry import Guarantee, Method, half
 from mgc.validation import check_choice
@@ -418,13 +418,10 @@ def _run_kernel(instance: Instance, kernel) -> tuple[Any, ...]:
 
 # ---------------------------------------------------------------------------- numpy rounds
 def _fresh(instance: Instance, cov: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Float gains at ``cov`` and their error bounds (each term rounded once, then summed:
-    within (len + 1) u of the exact gain, which the factor 2.02 len u covers for len >= 1;
-    0 when the data's sums are exact, :attr:`mgc.Instance.exact_grid`)."""
+    """Float gains at ``cov`` (a coverage by the data's own values) and their error bounds
+    (:func:`mgc.objective.gain_errors`; 0 on :attr:`mgc.Instance.exact_grid` data)."""
     g = marginal_gains(instance, cov)
-    if instance.exact_grid > 0:
-        return g, np.zeros_like(g)
-    return g, 2.02 * UNIT_ROUNDOFF * np.diff(instance.indptr) * g
+    return g, gain_errors(instance, g, exact=instance.exact_grid > 0)
 
 
 def _champion(instance: Instance, cov: np.ndarray, contenders: np.ndarray, g: Any,
@@ -522,10 +519,12 @@ def lazy_greedy(instance: Instance) -> Result:
     offsets = instance.offsets
     robot_of = instance.robot_of
     indptr, indices, data = instance.indptr, instance.indices, instance.data
-    lengths = np.diff(indptr)
     cov = np.zeros(instance.n_targets)
     g0, e0 = _fresh(instance, cov)
     on_grid = instance.exact_grid > 0
+    # the error bound of a fresh gain g of candidate c is per_unit[c] * g (marginal_gains'
+    # sum, which the evaluation below repeats for one row)
+    per_unit = gain_errors(instance, np.ones(instance.n_candidates), exact=on_grid)
     prefix_bounds = [_sum_up(np.maximum.reduceat(g0 + e0, offsets[:-1]), k, on_grid)] \
         + [np.nan] * (k - 1)
     heap = [(-float(g + e), c) for c, (g, e) in enumerate(zip(g0, e0))]
@@ -548,7 +547,7 @@ def lazy_greedy(instance: Instance) -> Result:
             lo, hi = indptr[c], indptr[c + 1]
             if p:
                 g = float(np.maximum(data[lo:hi] - cov[indices[lo:hi]], 0.0).sum())
-                e = 0.0 if on_grid else 2.02 * UNIT_ROUNDOFF * float(lengths[c]) * g
+                e = float(per_unit[c]) * g
             else:
                 g, e = float(g0[c]), float(e0[c])
             evaluations += 1

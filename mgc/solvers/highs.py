@@ -17,10 +17,11 @@ from typing import Any
 import numpy as np
 
 from mgc.errors import InvalidArgumentError, SolverError
+from mgc.objective import UNIT_ROUNDOFF
 from mgc.solvers.formulation import Formulation
 
 __all__ = ["load_highspy", "check_options", "BackendAnswer", "solve_highs", "LIMITS",
-           "DEFAULT_MIP_OPTIONS", "unscale_bound", "UNIT_ROUNDOFF"]
+           "DEFAULT_MIP_OPTIONS", "unscale_bound", "mip_bound"]
 
 #: HiGHS model status name -> the limit it means (None: finished).
 LIMITS: dict[str, str | None] = {
@@ -35,13 +36,24 @@ LIMITS: dict[str, str | None] = {
     "kMemoryLimit": "memory",
 }
 
-#: Options mgc sets on every MIP solve. The gaps make "optimal" mean a relative gap of at most
-#: 1e-9 (HiGHS's defaults, 1e-4 relative and 1e-6 absolute, can stop short of the optimum and
-#: still report kOptimal).
+#: Options mgc sets on every MIP solve (HiGHS's defaults, 1e-4 relative and 1e-6 absolute,
+#: can stop short of the optimum and still report kOptimal). HiGHS prunes a node whose bound
+#: is within these gaps of the incumbent, so its final dual bound can fall short of OPT by
+#: up to the gap: the bound mgc reports adds the gaps back (:func:`mip_bound`). A relative
+#: gap 10x below mgc's 1e-9 keeps that bound within mgc's optimality tolerance.
 DEFAULT_MIP_OPTIONS: dict[str, Any] = {
-    "mip_rel_gap": 1e-9,
+    "mip_rel_gap": 1e-10,
     "mip_abs_gap": 1e-12,
 }
+
+
+def mip_bound(form: Formulation, normalised: float, rel_gap: float, abs_gap: float) -> float:
+    """The bound on OPT from a MIP's dual bound ``normalised`` (in the backend's units), given
+    the gaps it ran with: ``normalised + max(2 rel_gap |normalised|, abs_gap)``, mapped back
+    by :func:`unscale_bound`. (HiGHS measures the relative gap against the incumbent; the
+    factor 2 covers the difference.)"""
+    widened = normalised + max(2.0 * rel_gap * abs(normalised), abs_gap)
+    return unscale_bound(form, widened)
 
 
 @dataclass
@@ -120,10 +132,6 @@ def _rejected(field: str, name: str, value: Any) -> InvalidArgumentError:
                                 "HiGHS rejects this option or value (see the HiGHS options list)")
 
 
-#: The unit roundoff of float64.
-UNIT_ROUNDOFF = 2.0 ** -53
-
-
 def unscale_bound(form: Formulation, value: float) -> float:
     """A bound on the backend's (normalised) model mapped back to a bound on the original.
 
@@ -132,7 +140,8 @@ def unscale_bound(form: Formulation, value: float) -> float:
     2^-53 of ``cost_j / scale`` (twice), or below 2^-1074 when it underflowed, and
     ``0 <= v <= 1``. So ``max cost^T v <= scale * (1 + 4u) * max u^T v + n * 2^-1074 *
     scale``; the product is rounded up. This accounts for mgc's own rounding only: the
-    backend's number is taken as a bound on *its* model (see :mod:`mgc.solvers.ilp`).
+    backend's number is taken as a bound on *its* model (see :mod:`mgc.solvers.ilp`; a MIP's
+    gap tolerances are added by :func:`mip_bound`).
     """
     if not math.isfinite(value):
         return value
@@ -234,7 +243,10 @@ def solve_highs(
     stats: dict[str, Any] = {}
     if integer:
         raw_bound = float(info.mip_dual_bound)
-        dual_bound = unscale_bound(form, raw_bound) if math.isfinite(raw_bound) else None
+        dual_bound = None
+        if math.isfinite(raw_bound):
+            gaps = [h.getOptionValue(name)[1] for name in ("mip_rel_gap", "mip_abs_gap")]
+            dual_bound = mip_bound(form, raw_bound, float(gaps[0]), float(gaps[1]))
         stats = {"nodes": int(info.mip_node_count), "mip_gap_highs": float(info.mip_gap)
                  if math.isfinite(info.mip_gap) else None,
                  "highs_dual_bound_normalised": raw_bound if math.isfinite(raw_bound) else None}

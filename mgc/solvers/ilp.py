@@ -38,8 +38,10 @@ The bound reported is the smallest of those collected, and ``stats["bound_from"]
     B(w) at the LP duals, evaluated exactly and rounded up by :func:`mgc.dual_bound`:
     rigorous whatever the LP solver's tolerances (the certificate w is carried);
 ``branch-and-bound``
-    HiGHS's MIP dual bound, mapped back from the normalised model and rounded up
-    (:func:`~mgc.solvers.highs.unscale_bound`). It is proven *to HiGHS's tolerances*: it is
+    HiGHS's MIP dual bound plus the gaps HiGHS stops at (it prunes a node whose bound is
+    within them of the incumbent, so its own dual bound can fall short of OPT by that
+    much), mapped back from the normalised model and rounded up
+    (:func:`~mgc.solvers.highs.mip_bound`). It is proven *to HiGHS's tolerances*: it is
     the best LP bound of the open nodes, each LP solved to a dual feasibility tolerance
     delta = 1e-7 on the normalised costs, so the rigorous worst-case slack is delta per
     column (delta * n_vars * M, about 1e-3 M for 10,000 columns), far above the 1e-9 gap;
@@ -63,16 +65,17 @@ from typing import Any, Literal
 import numpy as np
 
 from mgc.instance import Instance
-from mgc.objective import evaluate, marginal_gains, robot_best_gains
+from mgc.objective import (UNIT_ROUNDOFF, evaluate, marginal_gains, robot_best_gains,
+                           value_upper)
 from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
 from mgc.solvers.formulation import KINDS, Formulation, build
-from mgc.solvers.greedy import greedy
 from mgc.errors import SolverError
 from mgc.solvers._deadline import abandoned_threads
-from mgc.solvers._progress import Progress
-from mgc.solvers.highs import UNIT_ROUNDOFF, BackendAnswer, check_options
-from mgc.solvers.lp import backend, choose_lp_options, relaxation, setup_seconds
 from mgc.solvers._prepare import combine, cvxpy, greedy_kernel, highs
+from mgc.solvers._progress import Progress
+from mgc.solvers.greedy import greedy
+from mgc.solvers.highs import BackendAnswer, check_options
+from mgc.solvers.lp import backend, choose_lp_options, relaxation, setup_seconds
 from mgc.solvers.registry import Guarantee, Method, one
 from mgc.validation import check_choice
 
@@ -379,8 +382,9 @@ def _final_mip(run: _Run, warm_start: bool) -> None:
         if bound < run.best_value:
             run.phases["mip_bound_deficit"] = run.best_value - bound
             run.notes.append(f"the MIP dual bound is {run.best_value - bound:.3g} below the "
-                             "incumbent, within HiGHS's gap tolerance: bound = incumbent")
-            bound = run.best_value
+                             "incumbent, within HiGHS's tolerance: bound = the incumbent's "
+                             "value, rounded up")
+            bound = value_upper(run.instance, run.best_value)
         run.upper["branch-and-bound"] = bound
 
 

@@ -44,3 +44,19 @@ def algorithm1(instance) -> list[int]:
         C = union(R[i][x], C)                       # 5  C <- C ∪ R_i(x)
         I.add(i)                                    # 6  I <- I ∪ {i}
     return sigma                                    # 8  return sigma
+
+
+def exact_value(instance, assignment) -> Fraction:
+    """f(assignment) in exact arithmetic on the float64 data (the tests' oracle for
+    comparisons with bounds, which are rounded up, and float objectives, rounded to nearest)."""
+    import mgc
+
+    return sum(map(Fraction, mgc.coverage(instance, assignment).tolist()), Fraction(0))
+
+
+def exact_optimum(instance) -> Fraction:
+    """The optimum in exact arithmetic: every assignment, evaluated exactly."""
+    import itertools
+
+    ranges = [range(int(m)) for m in instance.trajectory_counts]
+    return max(exact_value(instance, list(a)) for a in itertools.product(*ranges))

@@ -21,7 +21,15 @@ def test_is_the_lexicographically_first_maximum(inst):
     best = max(values.values())
     assert r.objective == best
     assert r.assignment == min(a for a, v in values.items() if v == best)
-    assert r.status is mgc.Status.OPTIMAL and r.bound == r.objective
+    assert r.status is mgc.Status.OPTIMAL and r.gap <= 4 * (inst.n_targets + 2) * 2.0 ** -53
+    # the bound is proven: at least the exact optimum (float sums are rounded to nearest)
+    from fractions import Fraction
+
+    from literal_algorithm1 import exact_optimum
+
+    assert Fraction(r.bound) >= exact_optimum(inst)
+    if inst.exact_grid > 0:
+        assert r.bound == r.objective
 
 
 def test_refuses_large_instances():

@@ -4,6 +4,7 @@ the literal transcription in exact arithmetic, the 1/2 guarantee (exactly) and i
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -13,7 +14,7 @@ from hypothesis import strategies as st
 import mgc
 from mgc.testing import instances
 
-from literal_algorithm1 import algorithm1  # tests/solvers is put on sys.path by its conftest
+from literal_algorithm1 import algorithm1, exact_optimum, exact_value  # on sys.path: conftest
 
 ENGINES = ("numba", "numpy", "python")
 
@@ -139,13 +140,15 @@ def test_engines_agree(inst):
 
 @given(st.one_of(instances(), near_tie_instances(), integer_instances()))
 def test_half_guarantee_and_bounds(inst):
-    opt = mgc.solve(inst, method="brute-force").objective
+    """In exact arithmetic on the float data: 2 f(G) >= OPT with no slack, and the bound
+    (rounded up) is at least OPT."""
+    opt = exact_optimum(inst)
     for method in ("greedy", "lazy-greedy"):
         r = mgc.solve(inst, method=method)
+        value = exact_value(inst, r.assignment)
         assert r.status is (mgc.Status.OPTIMAL if r.gap <= 1e-9 else mgc.Status.APPROXIMATE)
-        assert 2 * r.objective >= opt          # exactly, no slack
-        assert r.objective <= opt
-        assert r.bound >= opt                  # proven: no rounding slack needed
+        assert 2 * value >= opt                # exactly, no slack
+        assert Fraction(r.bound) >= opt        # proven: no rounding slack needed
         assert r.bound <= 2 * r.objective * (1 + 1e-13) + 1e-300
         if r.certificate is not None:
             assert mgc.dual_bound(inst, r.certificate) <= r.bound * (1 + 1e-13)

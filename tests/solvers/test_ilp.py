@@ -186,7 +186,9 @@ def test_a_dual_bound_within_the_tolerance_is_raised_and_recorded(monkeypatch):
     solve, calls = _lying_backend(inst, [2.0 - 1e-12])
     monkeypatch.setattr(ilp_module, "backend", lambda name: solve)
     r = mgc.solve(inst, method="ilp", fixing=False)
-    assert len(calls) == 1 and r.status is mgc.Status.OPTIMAL and r.bound == 2.0
+    # raised to the incumbent's value rounded up (the float 2.0 may sit below the exact sum)
+    assert len(calls) == 1 and r.status is mgc.Status.OPTIMAL
+    assert 2.0 <= r.bound <= 2.0 * (1 + 1e-15)
     assert r.stats["mip_bound_deficit"] == pytest.approx(1e-12)
     assert r.stats["bound_from"] == "branch-and-bound" and not r.stats["bound_certified"]
 

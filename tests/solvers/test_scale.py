@@ -167,14 +167,18 @@ def test_qualities_1e_minus_15_to_1e15_of_each_other(method, seed):
     from mgc.result import status_problems
     from mgc.verify import verify
 
+    from fractions import Fraction
+
+    from literal_algorithm1 import exact_optimum, exact_value
+
     inst = _mixed(seed, 1e-15, 1e15)
-    opt = mgc.solve(inst, method="brute-force").objective
+    opt = exact_optimum(inst)  # exact arithmetic: bounds are rounded up, objectives to nearest
     r = mgc.solve(inst, method=method)
     assert status_problems(r, method_info(method).kind) == []
     if r.bound is not None:
-        assert r.bound >= opt
+        assert Fraction(r.bound) >= opt
     if r.objective is not None:
-        assert r.objective <= opt and r.objective == mgc.evaluate(inst, r.assignment)
+        assert r.objective == mgc.evaluate(inst, r.assignment)
     if r.status is mgc.Status.OPTIMAL:
-        assert r.objective >= opt * (1 - 1e-9)
+        assert exact_value(inst, r.assignment) >= opt * (1 - Fraction(1e-9))
     assert verify(inst, r).ok
