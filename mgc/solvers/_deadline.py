@@ -7,9 +7,11 @@ used to end 1-2 s late; Clarabel (through cvxpy) checks its limit only once its 
 done, 40 s on the same LP. So mgc
 
 * runs HiGHS in a thread (its ``run`` releases the GIL) and waits for it until the limit plus
-  :data:`GRACE`; past that it returns without the backend's answer (the caller reports the
-  time limit) and lets the thread end at HiGHS's own limit, which is already past, at its
-  next check (:func:`run_in_thread`; the process waits for such a thread when it exits);
+  :data:`GRACE`, then tells it to stop (interrupt callbacks); if it has not stopped
+  :data:`GRACE` later it returns without the backend's answer (the caller reports the time
+  limit) and lets the thread end at HiGHS's next check
+  (:func:`mgc.solvers.highs.run_interruptible`; the process waits for such a thread when it
+  exits, :func:`abandon` records it);
 * runs cvxpy in a worker process (``python -m mgc.solvers._worker``, started once, with
   cvxpy imported) and kills it at the limit plus :data:`GRACE` (:func:`run_in_child`); the
   next call starts a new one. A process is used, not a thread, because cvxpy's compilation
@@ -26,7 +28,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["GRACE", "run_in_thread", "run_in_child", "prepare_child", "Deadline"]
+__all__ = ["GRACE", "abandon", "abandoned_threads", "run_in_child", "prepare_child", "Deadline"]
 
 #: Seconds past a backend's time limit that mgc waits for its answer before giving up on it.
 GRACE = 0.05
@@ -58,34 +60,9 @@ def abandoned_threads() -> int:
     return len(_ABANDONED)
 
 
-def run_in_thread(work: Callable[[], Any], seconds: float | None, *,
-                  name: str = "mgc-backend") -> tuple[bool, Any]:
-    """``(True, work())``, or ``(False, None)`` when ``work`` is still running ``seconds +
-    GRACE`` seconds after it started (it is left to finish on its own; see the module).
-
-    ``work`` must stop by itself soon after ``seconds`` (a backend given that time limit).
-    An exception raised by ``work`` in time is raised here.
-    """
-    if seconds is None:
-        return True, work()
-    abandoned_threads()
-    box: dict[str, Any] = {}
-
-    def target() -> None:
-        try:
-            box["value"] = work()
-        except BaseException as exc:  # noqa: BLE001 - handed to the caller below
-            box["error"] = exc
-
-    thread = threading.Thread(target=target, name=name, daemon=False)
-    thread.start()
-    thread.join(max(0.0, seconds) + GRACE)
-    if thread.is_alive():
-        _ABANDONED.append(thread)
-        return False, None
-    if "error" in box:
-        raise box["error"]
-    return True, box["value"]
+def abandon(thread: threading.Thread) -> None:
+    """Record a backend thread the caller stopped waiting for (see :func:`abandoned_threads`)."""
+    _ABANDONED.append(thread)
 
 
 # ---------------------------------------------------------------------------- processes

@@ -20,8 +20,8 @@ from mgc.errors import InvalidArgumentError, SolverError
 from mgc.objective import UNIT_ROUNDOFF
 from mgc.solvers.formulation import Formulation
 
-__all__ = ["load_highspy", "check_options", "BackendAnswer", "solve_highs", "LIMITS",
-           "DEFAULT_MIP_OPTIONS", "unscale_bound", "mip_bound"]
+__all__ = ["load_highspy", "check_options", "run_interruptible", "BackendAnswer", "solve_highs",
+           "LIMITS", "DEFAULT_MIP_OPTIONS", "unscale_bound", "mip_bound"]
 
 #: HiGHS model status name -> the limit it means (None: finished).
 LIMITS: dict[str, str | None] = {
@@ -151,9 +151,70 @@ def unscale_bound(form: Formulation, value: float) -> float:
     return math.nextafter(b, math.inf)
 
 
-def _highs_run(h):
-    """``h.run()``, made a plain callable for :func:`mgc.solvers._deadline.run_in_thread`."""
-    return h.run()
+def run_interruptible(h: Any, seconds: float | None = None) -> tuple[bool, Any]:
+    """``(True, h.run())``, stoppable and, with ``seconds``, bounded in time.
+
+    The solve runs on a helper thread while the calling thread waits (HiGHS releases the
+    GIL), so
+
+    * Ctrl-C, SIGTERM or a job's hard time limit (SIGALRM) raise in the waiting thread at
+      once: HiGHS is then told to stop through its interrupt callbacks (it stops within
+      milliseconds), waited for up to 10 s, and the exception propagates;
+    * with ``seconds`` (HiGHS's own ``time_limit``, set by the caller), HiGHS is told to stop
+      at ``seconds + GRACE`` too; one HiGHS step can outlast a short limit (interior point
+      spends about 1 s before its first iteration on the 6-robot lp-gap LP), so when it has
+      not stopped ``GRACE`` later the answer is ``(False, None)`` and the thread ends at
+      HiGHS's next check (:mod:`mgc.solvers._deadline`; the process waits for it at exit).
+
+    Without ``seconds`` off the main thread (Dask worker threads) it is plain ``h.run()``.
+    """
+    import threading
+
+    from mgc.solvers._deadline import GRACE, abandon
+
+    main = threading.current_thread() is threading.main_thread()
+    if seconds is None and not main:
+        return True, h.run()
+    stop = threading.Event()
+
+    def check(event: Any) -> None:
+        if stop.is_set():
+            event.interrupt()
+
+    h.cbSimplexInterrupt += check
+    h.cbIpmInterrupt += check
+    h.cbMipInterrupt += check
+    out: dict[str, Any] = {}
+    finished = threading.Event()  # (not Thread.join: an interrupted join can return early)
+
+    def solve() -> None:
+        try:
+            out["status"] = h.run()
+            h.resetThreadScheduler(False)  # this thread's HiGHS scheduler ends with it
+        except BaseException as exc:  # noqa: BLE001 - handed to the waiting thread
+            out["error"] = exc
+        finally:
+            finished.set()
+
+    # a time-limited solve ends by itself: the process may wait for it at exit
+    thread = threading.Thread(target=solve, name="mgc-highs", daemon=seconds is None)
+    thread.start()
+    end = None if seconds is None else time.monotonic() + max(0.0, seconds) + GRACE
+    try:
+        while not finished.wait(0.1 if end is None else max(0.0, min(0.1, end - time.monotonic()))):
+            if end is not None and time.monotonic() >= end:
+                stop.set()
+                if not finished.wait(GRACE):
+                    abandon(thread)
+                    return False, None
+                break
+    except BaseException:
+        stop.set()
+        finished.wait(10.0)  # HiGHS stops within milliseconds once told
+        raise
+    if "error" in out:
+        raise out["error"]
+    return True, out["status"]
 
 
 def solve_highs(
@@ -172,12 +233,11 @@ def solve_highs(
     it), one of mgc's own a :class:`SolverError`.
 
     ``time_limit`` counts from the call (the model's hand-over included). HiGHS gets what
-    is left; when it does not answer by the limit plus :data:`mgc.solvers._deadline.GRACE`
-    (one HiGHS iteration can take longer than a short limit), the answer is ``kTimeLimit``
-    with no values, and HiGHS stops on its own at its next check (see
-    :mod:`mgc.solvers._deadline`).
+    is left and is told to stop at the limit plus :data:`mgc.solvers._deadline.GRACE`; when
+    it has not stopped by then (one HiGHS step can take longer than a short limit), the
+    answer is ``kTimeLimit`` with no values (:func:`run_interruptible`).
     """
-    from mgc.solvers._deadline import Deadline, run_in_thread
+    from mgc.solvers._deadline import Deadline
 
     highspy = load_highspy()
     deadline = Deadline(time_limit)
@@ -219,7 +279,7 @@ def solve_highs(
     if left is not None:
         h.setOptionValue("time_limit", float(left))
     t1 = time.perf_counter()
-    answered, run = run_in_thread(lambda: _highs_run(h), left, name="mgc-highs")
+    answered, run = run_interruptible(h, left)
     solve = time.perf_counter() - t1
     if not answered:
         return _out_of_time(build, f"HiGHS had not answered {solve:.3g} s into a "
@@ -256,8 +316,11 @@ def solve_highs(
     stats["highs_message"] = h.modelStatusToString(model_status)
     if raw not in LIMITS:
         raise SolverError(f"HiGHS ended with model status {raw} ({stats['highs_message']})")
+    limit = LIMITS[raw]
+    if limit == "interrupt" and left is not None and solve >= left:
+        limit = "time"  # run_interruptible stopped it at the limit
     return BackendAnswer(
-        raw_status=raw, limit=LIMITS[raw], finished=raw == "kOptimal", values=values,
+        raw_status=raw, limit=limit, finished=raw == "kOptimal", values=values,
         row_duals=row_duals, objective=objective, dual_bound=dual_bound,
         build_seconds=build, solve_seconds=solve, stats=stats,
     )

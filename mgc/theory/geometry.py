@@ -48,7 +48,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
+from mgc.validation import check_float, check_int, check_positive
 
 __all__ = [
     "VIEW_RTOL",
@@ -58,10 +59,12 @@ __all__ = [
     "camera_quality",
     "placement_quality",
     "radius_quality",
+    "radius_for_quality",
     "group_quality",
     "pair_quality_bound",
     "best_pose",
     "optimal_width",
+    "optimal_widths",
     "q_star",
     "optimal_placement",
     "tracking_quality",
@@ -76,36 +79,23 @@ VIEW_RTOL = 1e-12
 def check_geometry(z_min: float, phi: float) -> tuple[float, float]:
     """Validate ``z_min > 0`` and ``0 < phi < pi/2``; return them as floats.
 
-    Raises :class:`mgc.errors.InvalidInstanceError` naming the field and value otherwise.
+    Raises :class:`mgc.errors.InvalidArgumentError` naming the field and value otherwise.
     """
-    try:
-        z = float(z_min)
-    except (TypeError, ValueError):
-        raise InvalidInstanceError("z_min", z_min, "must be a real number > 0") from None
-    try:
-        f = float(phi)
-    except (TypeError, ValueError):
-        raise InvalidInstanceError("phi", phi, "must be a real number in (0, pi/2)") from None
-    if not (math.isfinite(z) and z > 0):
-        raise InvalidInstanceError("z_min", z_min, "must be a finite number > 0")
-    if not (0 < f < math.pi / 2):
-        raise InvalidInstanceError(
-            "phi", phi, "must satisfy 0 < phi < pi/2 (the half-angle of view, in radians)"
-        )
+    z = check_positive("z_min", z_min)
+    f = check_float("phi", phi, minimum=0.0, maximum=math.pi / 2, strict_minimum=True,
+                    strict_maximum=True)
     return z, f
 
 
 def _positions(positions: ArrayLike, field: str = "positions") -> NDArray[np.float64]:
     p = np.asarray(positions, dtype=float).reshape(-1)
     if not np.all(np.isfinite(p)):
-        raise InvalidInstanceError(field, positions, "must be finite numbers")
+        raise InvalidArgumentError(field, positions, "must be finite numbers")
     return p
 
 
 def _check_k(k: int) -> int:
-    if isinstance(k, bool) or int(k) != k or k < 1:
-        raise InvalidInstanceError("k", k, "must be an integer >= 1")
-    return int(k)
+    return check_int("k", k, minimum=1)
 
 
 def footprint(c: float, z: float, phi: float) -> tuple[float, float]:
@@ -124,7 +114,7 @@ def camera_quality(
     z_min, phi = check_geometry(z_min, phi)
     p, c, z = (np.asarray(a, dtype=float) for a in (p, c, z))
     if np.any(z < z_min):
-        raise InvalidInstanceError("z", z.tolist(), f"altitudes must be >= z_min = {z_min}")
+        raise InvalidArgumentError("z", z.tolist(), f"altitudes must be >= z_min = {z_min}")
     dx = np.abs(p - c)
     seen = dx <= z * math.tan(phi) * (1.0 + VIEW_RTOL)
     with np.errstate(divide="ignore"):
@@ -168,6 +158,29 @@ def radius_quality(
     return float(out) if out.ndim == 0 else out
 
 
+def radius_for_quality(
+    q: ArrayLike, *, z_min: float = 1.0, phi: float = math.pi / 4
+) -> NDArray[np.float64] | float:
+    """The inverse of :func:`radius_quality`: the largest ``D`` with ``f(D) >= q``.
+
+    ``D = sqrt(1 / q**2 - z_min**2)`` while the camera sits at ``z_min`` (``q >= cos(phi) / z_min``)
+    and ``D = sin(phi) / q`` above; ``inf`` for ``q <= 0``. A quality above ``1 / z_min`` is out of
+    reach (``nan``).
+
+    >>> round(radius_for_quality(radius_quality(3.0)), 12), radius_for_quality(1.0)
+    (3.0, 0.0)
+    """
+    z_min, phi = check_geometry(z_min, phi)
+    q = np.asarray(q, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / q
+        low = np.sqrt(np.maximum((inv - z_min) * (inv + z_min), 0.0))
+        high = math.sin(phi) / q
+        out = np.where(q >= math.cos(phi) / z_min, low, high)
+    out = np.where(q <= 0, np.inf, np.where(q > 1.0 / z_min * (1 + 1e-15), np.nan, out))
+    return float(out) if out.ndim == 0 else out
+
+
 def group_quality(
     width: ArrayLike, *, z_min: float = 1.0, phi: float = math.pi / 4
 ) -> NDArray[np.float64] | float:
@@ -206,7 +219,7 @@ def best_pose(
     z_min, phi = check_geometry(z_min, phi)
     p = _positions(group, "group")
     if p.size == 0:
-        raise InvalidInstanceError("group", group, "must contain at least one position")
+        raise InvalidArgumentError("group", group, "must contain at least one position")
     a, b = float(p.min()), float(p.max())
     return (a + b) / 2.0, max(z_min, (b - a) / (2.0 * math.tan(phi)))
 
@@ -246,6 +259,38 @@ def optimal_width(positions: ArrayLike, k: int) -> float:
         else:
             lo = mid + 1
     return float(diffs[lo])
+
+
+def optimal_widths(positions: ArrayLike, k: int) -> NDArray[np.float64]:
+    """:func:`optimal_width` for many configurations at once: ``positions`` has shape
+    ``(T, n)``, the result shape ``(T,)``.
+
+    The same exact rule, vectorised: for every candidate width (the pairwise differences of one
+    row) count the groups of the greedy left-to-right cover; ``W*`` is the smallest candidate
+    needing at most ``k`` groups. ``O(T n**3)`` work, meant for small ``n``.
+
+    >>> optimal_widths([[0.0, 1.0, 5.0, 6.0], [0.0, 2.0, 2.0, 9.0]], 2).tolist()
+    [1.0, 2.0]
+    """
+    k = _check_k(k)
+    p = np.sort(np.asarray(positions, dtype=float), axis=-1)
+    if p.ndim != 2:
+        raise InvalidArgumentError("positions", p.shape, "must have shape (T, n)")
+    if not np.all(np.isfinite(p)):
+        raise InvalidArgumentError("positions", "non-finite entry", "must be finite numbers")
+    T, n = p.shape
+    if n <= k:
+        return np.zeros(T)
+    iu, ju = np.triu_indices(n, 1)
+    cand = p[:, ju] - p[:, iu]  # (T, C), as optimal_width computes them
+    start = np.repeat(p[:, :1], cand.shape[1], axis=1)
+    groups = np.ones_like(cand, dtype=np.int64)
+    for i in range(1, n):
+        new = (p[:, i, None] - start) > cand
+        groups += new
+        start = np.where(new, p[:, i, None], start)
+    cand = np.where(groups <= k, cand, np.inf)
+    return cand.min(axis=1)
 
 
 @dataclass(frozen=True)
