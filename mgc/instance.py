@@ -39,8 +39,9 @@ import numpy as np
 from mgc._csr import concat_ranges, row_of_entries
 from mgc.errors import InvalidArgumentError, InvalidInstanceError
 
-__all__ = ["Instance", "MAX_TARGETS", "memory_budget_bytes", "check_fits", "BYTES_PER_QUALITY",
-           "BYTES_PER_CANDIDATE", "BYTES_PER_TARGET", "FILE_AMPLIFICATION", "FILE_ALLOWANCE"]
+__all__ = ["Instance", "MAX_TARGETS", "MAX_TOTAL_QUALITY", "max_total_quality",
+           "memory_budget_bytes", "check_fits", "BYTES_PER_QUALITY", "BYTES_PER_CANDIDATE",
+           "BYTES_PER_TARGET", "FILE_AMPLIFICATION", "FILE_ALLOWANCE"]
 
 #: Largest number of targets (target indices are stored as int32).
 MAX_TARGETS = 2**31 - 1
@@ -183,16 +184,45 @@ def _canonical_meta(meta: Mapping[str, Any] | None) -> str:
         raise InvalidInstanceError("meta", meta, f"must be JSON-serialisable: {exc}") from None
 
 
+#: The largest sum of all stored qualities an instance may have (the dynamic range mgc
+#: accepts). Every number a solver forms -- a value, a gain, a bound B(w), a prefix bound,
+#: twice the greedy value -- is at most (k + 2) times this sum, so it stays finite (float64
+#: ends at 1.8e308) for up to 10^8 robots; beyond that the limit is 1e308 / (k + 2). Inside an
+#: instance, qualities may differ by any factor: solvers normalise by the largest one, and
+#: every tolerance is relative (tests cover ratios of 1e30 between qualities).
+MAX_TOTAL_QUALITY = 1e300
+
+
 def _quality_error(field: str, value: Any) -> InvalidInstanceError:
     return InvalidInstanceError(field, value, "quality must be a finite number >= 0")
 
 
-def _check_qualities(field_of: Any, data: np.ndarray, raw: Any = None) -> None:
-    """Raise for the first non-finite or negative entry; ``field_of(k)`` names entry k."""
+def max_total_quality(n_robots: int) -> float:
+    """The largest sum of qualities an instance with ``n_robots`` robots may have."""
+    return min(MAX_TOTAL_QUALITY, 1e308 / (n_robots + 2))
+
+
+def _check_qualities(field_of: Any, data: np.ndarray, n_robots: int = 1) -> None:
+    """Raise for the first non-finite or negative entry (``field_of(k)`` names entry k), or
+    for qualities whose sum exceeds :func:`max_total_quality`."""
     bad = ~np.isfinite(data) | (data < 0)
     if bad.any():
         k = int(np.flatnonzero(bad)[0])
         raise _quality_error(field_of(k), float(data[k]))
+    limit = max_total_quality(n_robots)
+    big = data > limit
+    if big.any():
+        k = int(np.flatnonzero(big)[0])
+        raise InvalidInstanceError(field_of(k), float(data[k]),
+                                   f"quality must be at most {limit:g} (the sum of all "
+                                   "qualities must stay below it so that every sum a solver "
+                                   "forms is finite)")
+    with np.errstate(over="ignore"):
+        total = float(np.sum(data))
+    if not total <= limit:
+        raise InvalidInstanceError("qualities", total,
+                                   f"their sum must be at most {limit:g}, so that every sum a "
+                                   "solver forms is finite: scale them down")
 
 
 class Instance:
@@ -328,7 +358,7 @@ class Instance:
             raise InvalidInstanceError(
                 field_of(k), int(indices[k]), f"target index out of range [0, {n_targets})"
             )
-        _check_qualities(field_of, data)
+        _check_qualities(field_of, data, int(offsets.size) - 1)
         # Sort indices within rows and reject duplicates.
         order = np.lexsort((indices, row))
         indices = indices[order]
@@ -623,15 +653,38 @@ class Instance:
         return csc
 
     @cached_property
+    def best_quality(self) -> np.ndarray:
+        """``(n_targets,)`` the largest quality any candidate gives each target (read-only)."""
+        best = np.zeros(self._n_targets)
+        np.maximum.at(best, self._indices, self._data)
+        return _frozen(best)
+
+    @cached_property
+    def exact_grid(self) -> float:
+        """A power of two s such that every quality is a multiple of 1/s and every sum of
+        qualities (or of differences of them) an exact float64 -- so float sums of this
+        instance's data are exact in any order -- or 0.0 when there is none.
+
+        s is the largest power of two with ``s * T <= 2**52`` (T the sum of all stored
+        qualities); the qualities are on the grid when every ``q * s`` is an integer:
+        integer qualities, dyadic fractions (0.5, 0.25, ...) and their rescalings by powers of
+        two. Solvers use it to skip error bounds that cannot arise.
+        """
+        total = float(np.sum(self._data))
+        if total == 0.0:
+            return 1.0
+        s = 2.0 ** math.floor(math.log2(2.0 ** 52 / total))
+        scaled = self._data * s
+        return s if bool(np.all(scaled == np.floor(scaled))) else 0.0
+
+    @cached_property
     def total_weight(self) -> float:
         """W = sum over targets of the largest quality any candidate gives it.
 
-        An upper bound on the value of every assignment, and the scale of the greedy tie
-        tolerance.
+        An upper bound on the value of every assignment: the scale that mgc's tolerances are
+        relative to.
         """
-        best = np.zeros(self._n_targets)
-        np.maximum.at(best, self._indices, self._data)
-        return float(best.sum())
+        return float(self.best_quality.sum())
 
     @cached_property
     def content_hash(self) -> str:
