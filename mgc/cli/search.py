@@ -103,36 +103,33 @@ def run(args: argparse.Namespace) -> int:
         params.update(exact=True, max_structures=args.max_structures)
     elif args.max_structures is not None:
         raise InvalidArgumentError("--max-structures", args.max_structures, "needs --exact")
-    records = []
-    if args.workers or args.scheduler or args.store:
-        from mgc.studies.jobs import Job
-        from mgc.studies.runner import run_jobs
-        from mgc.studies.store import Store
-
-        jobs = [Job("search", {"k": k, "m": m, "n": n, **params, "objective": o},
-                    labels={"size": f"{k}x{m}x{n}", "objective": o})
-                for (k, m, n) in sizes for o in objectives]
-        with Store(args.store or ":memory:") as store:
-            report = run_jobs(jobs, store=store, workers=args.workers, scheduler=args.scheduler,
-                              progress=not args.no_progress)
-        for o in report.outcomes:
-            if not o.ok:
-                print(f"mgc search: error: {o.job.labels['size']} {o.job.labels['objective']}: {o.error}",
-                      file=sys.stderr)
-                return 2 if "Invalid" in (o.error or "") else 1
-            records.append(o.record)
-    else:
-        for (k, m, n) in sizes:
-            for o in objectives:
-                rep = search(k, m, n, **{**params, "objective": o}, progress=not args.no_progress)
-                records.append(rep.to_dict())
-    if args.save:
-        os.makedirs(args.save, exist_ok=True)
-        for rec in records:
-            if rec["shrunk"] is not None:
-                inst = from_document(rec["shrunk"])
-                rec["saved"] = os.path.join(args.save, f"{inst.name}.json")
-                save(inst, rec["saved"])
+    records: list[dict] = []
+    total = len(sizes) * len(objectives)
+    try:
+        if args.workers or args.scheduler or args.store:
+            failure = _run_as_jobs(args, sizes, objectives, params, records)
+            if failure is not None:
+                return failure
+        else:
+            for (k, m, n) in sizes:
+                for o in objectives:
+                    rep = search(k, m, n, **{**params, "objective": o}, progress=not args.no_progress)
+                    records.append(rep.to_dict())
+    except KeyboardInterrupt as exc:
+        # Nothing finished is lost: the searches done so far are saved and printed, then the
+        # interruption goes on to the CLI's one line (exit 130/143).
+        if records and not args.output:
+            _save_shrunk(records, args.save)
+            print(_table(records))
+        note = f"{len(records)} of {total} searches finished"
+        if records and args.save:
+            note += f", their instances saved in {args.save}"
+        elif records and not args.output:
+            note += ", printed above"
+        stored = getattr(exc, "saved", None)
+        exc.saved = note + (f"; {stored}" if stored else "")  # type: ignore[attr-defined]
+        raise
+    _save_shrunk(records, args.save)
     if args.output:
         if records[0]["shrunk"] is None:
             raise InvalidArgumentError("--output", args.output, "the search found no instance to write")
@@ -154,6 +151,58 @@ def run(args: argparse.Namespace) -> int:
     for v in violations:
         print(f"mgc search: SOLVER BUG: {v}", file=sys.stderr)
     return 1 if violations else 0
+
+
+def _run_as_jobs(args: argparse.Namespace, sizes: list[tuple[int, int, int]], objectives: list[str],
+                 params: dict, records: list[dict]) -> int | None:
+    """The searches as study jobs; finished records are appended to ``records`` as they come
+    (in the order of the jobs), so an interruption keeps them. An exit code when a job failed."""
+    import sys
+
+    from mgc.studies.jobs import Job
+    from mgc.studies.runner import run_jobs, tqdm_progress
+    from mgc.studies.store import Store
+
+    jobs = [Job("search", {"k": k, "m": m, "n": n, **params, "objective": o},
+                labels={"size": f"{k}x{m}x{n}", "objective": o})
+            for (k, m, n) in sizes for o in objectives]
+    order = {job.key: i for i, job in enumerate(jobs)}
+    done: dict[int, dict] = {}
+    bar = None if args.no_progress else tqdm_progress(len(jobs))
+
+    def collect(outcome) -> None:
+        if outcome is not None and outcome.ok:
+            done[order[outcome.job.key]] = outcome.record
+            records[:] = [done[i] for i in sorted(done)]
+        if bar is not None:
+            bar(outcome)
+
+    with Store(args.store or ":memory:") as store:
+        report = run_jobs(jobs, store=store, workers=args.workers, scheduler=args.scheduler,
+                          progress=collect)
+    for o in report.outcomes:
+        if not o.ok:
+            print(f"mgc search: error: {o.job.labels['size']} {o.job.labels['objective']}: {o.error}",
+                  file=sys.stderr)
+            return 2 if "Invalid" in (o.error or "") else 1
+    records[:] = [o.record for o in report.outcomes]
+    return None
+
+
+def _save_shrunk(records: list[dict], folder: str | None) -> None:
+    """Each record's shrunk instance into ``folder`` (its path in ``record["saved"]``)."""
+    import os
+
+    from mgc.io import from_document, save
+
+    if not folder:
+        return
+    os.makedirs(folder, exist_ok=True)
+    for rec in records:
+        if rec["shrunk"] is not None and not rec.get("saved"):
+            inst = from_document(rec["shrunk"])
+            rec["saved"] = os.path.join(folder, f"{inst.name}.json")
+            save(inst, rec["saved"])
 
 
 def _table(records: list[dict]) -> str:

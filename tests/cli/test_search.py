@@ -63,3 +63,47 @@ def test_cli_search_exits_1_on_a_guarantee_violation(monkeypatch, capsys):
     assert main(["search", "--sizes", "2x2x2", "--solves", "2000", "--no-progress", "--json"]) == 1
     captured = capsys.readouterr()
     assert "SOLVER BUG" in captured.err and json.loads(captured.out)["violations"]
+
+
+def test_cli_search_interrupted_keeps_the_finished_searches(tmp_path, monkeypatch, capsys):
+    """Issue 11 item 3: Ctrl-C during the second search saves and prints the first."""
+    import mgc.search as search_module
+
+    real = search_module.search
+    calls = []
+
+    def search_then_interrupt(*args, **kwargs):
+        calls.append(args)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(search_module, "search", search_then_interrupt)
+    out = tmp_path / "cx"
+    code = main(["search", "--sizes", "2x2x2,2x2x3", "--solves", "200", "--save", str(out),
+                 "--no-progress"])
+    captured = capsys.readouterr()
+    assert code == 130
+    assert "2x2x2" in captured.out and "2x2x3" not in captured.out
+    assert "1 of 2 searches finished" in captured.err and str(out) in captured.err
+    assert [p.name for p in out.iterdir()] == ["greedy-opt-integer-k2m2n2.json"]
+
+
+def test_cli_search_jobs_interrupted_keeps_the_finished_searches(tmp_path, monkeypatch, capsys):
+    """The same through the study runner (``--store``): finished jobs come back as they end."""
+    import mgc.studies.runner as runner
+
+    real = runner.run_jobs
+
+    def run_then_interrupt(jobs, **kwargs):
+        jobs = list(jobs)
+        real(jobs[:1], **kwargs)  # the first job finishes and is reported ...
+        raise KeyboardInterrupt   # ... then the run is interrupted
+
+    monkeypatch.setattr(runner, "run_jobs", run_then_interrupt)
+    code = main(["search", "--sizes", "2x2x2,2x2x3", "--solves", "200", "--workers", "0",
+                 "--store", str(tmp_path / "s.sqlite"), "--no-progress"])
+    captured = capsys.readouterr()
+    assert code == 130
+    assert "2x2x2" in captured.out and "2x2x3" not in captured.out
+    assert "1 of 2 searches finished, printed above" in captured.err
