@@ -7,6 +7,9 @@ Profiles: ``ci`` (the default: bounded and derandomised, so CI is repeatable) an
 from __future__ import annotations
 
 import os
+import signal
+
+import pytest
 
 from hypothesis import HealthCheck, settings
 
@@ -20,3 +23,18 @@ settings.register_profile(
 )
 settings.register_profile("dev", max_examples=300, deadline=None, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+_SIGNALS = [getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)]
+
+
+@pytest.fixture(autouse=True)
+def _restore_signal_handlers():
+    """A test that runs ``mgc.cli.main`` through an interruption leaves the CLI's handlers
+    (after an interruption SIGINT is reset to its default, so that a second Ctrl-C ends the
+    process); put back the ones the test started with, so no later test inherits them."""
+    before = {sig: signal.getsignal(sig) for sig in _SIGNALS}
+    yield
+    for sig, handler in before.items():
+        if signal.getsignal(sig) is not handler and handler is not None:
+            signal.signal(sig, handler)

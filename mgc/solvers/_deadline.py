@@ -17,7 +17,12 @@ done, 40 s on the same LP. So mgc
   next call starts a new one. A process is used, not a thread, because cvxpy's compilation
   holds the GIL and Clarabel's set-up cannot be interrupted.
 
-Without a time limit both run in the calling thread, as before.
+Without a time limit HiGHS runs in the calling thread (its interrupt callbacks answer Ctrl-C),
+and cvxpy runs in the worker process too when called from the main thread (the one Ctrl-C and
+SIGTERM reach): Clarabel does not return to Python until it is done (255 s on a 100-robot,
+3,000-target LP), so only a process that can be killed stops within the 2 s that an interrupt
+must take; the worker is killed when the interruption arrives. Other threads run cvxpy in place
+(:func:`use_child`).
 """
 
 from __future__ import annotations
@@ -28,7 +33,8 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["GRACE", "abandon", "abandoned_threads", "run_in_child", "prepare_child", "Deadline"]
+__all__ = ["GRACE", "abandon", "abandoned_threads", "run_in_child", "prepare_child", "use_child",
+           "Deadline"]
 
 #: Seconds past a backend's time limit that mgc waits for its answer before giving up on it.
 GRACE = 0.05
@@ -85,8 +91,9 @@ class _Worker:
 
         self.ready = False
 
-    def wait_ready(self, seconds: float) -> bool:
-        """Wait up to ``seconds`` for the worker's ready message (True when it came)."""
+    def wait_ready(self, seconds: float | None) -> bool:
+        """Wait up to ``seconds`` (None: until it comes or the worker ends) for the worker's
+        ready message (True when it came)."""
         import select
 
         from mgc.solvers._worker import read_message
@@ -94,7 +101,7 @@ class _Worker:
         if not self.ready:
             stdout = self.process.stdout
             assert stdout is not None
-            ready, _, _ = select.select([stdout], [], [], max(0.0, seconds))
+            ready, _, _ = select.select([stdout], [], [], None if seconds is None else max(0.0, seconds))
             if ready and read_message(stdout) is not None:
                 self.ready = True
         return self.ready
@@ -139,6 +146,12 @@ def _restart_worker() -> None:
     _WORKER = _Worker()
 
 
+def use_child(time_limit: float | None) -> bool:
+    """Whether a cvxpy solve runs in the worker process: with a time limit, or when called
+    from the main thread (so that Ctrl-C and SIGTERM can stop it); see the module docstring."""
+    return time_limit is not None or threading.current_thread() is threading.main_thread()
+
+
 def prepare_child() -> None:
     """Start the worker process (which imports cvxpy) now, so that a time-limited solve does
     not spend its limit on that (called before the clock of a solve starts)."""
@@ -147,10 +160,12 @@ def prepare_child() -> None:
 
 
 def run_in_child(function: Callable[..., Any], args: tuple, kwargs: dict[str, Any],
-                 seconds: float) -> tuple[bool, Any]:
+                 seconds: float | None) -> tuple[bool, Any]:
     """``(True, function(*args, **kwargs))`` computed in the worker process, or ``(False,
     None)`` when it has not answered ``seconds + GRACE`` seconds from now (the worker is then
-    killed; the next call starts a new one). An exception raised there is raised here.
+    killed; the next call starts a new one); ``seconds=None`` waits for the answer. An
+    exception raised there is raised here; an interruption here (Ctrl-C, SIGTERM) kills the
+    worker and goes on.
 
     ``function`` must be a module-level function (it is named, not pickled, in the request).
     """
@@ -159,34 +174,42 @@ def run_in_child(function: Callable[..., Any], args: tuple, kwargs: dict[str, An
     from mgc.errors import SolverError
     from mgc.solvers._worker import read_message, write_message
 
-    end = time.monotonic() + max(0.0, seconds) + GRACE
+    end = None if seconds is None else time.monotonic() + max(0.0, seconds) + GRACE
+
+    def left() -> float | None:
+        return None if end is None else max(0.0, end - time.monotonic())
+
     with _WORKER_LOCK:
-        worker = _worker()
-        if not worker.wait_ready(end - time.monotonic()):
-            if not worker.alive():
-                code = worker.process.poll()
-                _stop_worker()
-                raise SolverError(f"the backend worker process did not start (exit code {code})")
-            return False, None  # still importing: the next call finds it ready
-        stdin, stdout = worker.process.stdin, worker.process.stdout
-        assert stdin is not None and stdout is not None
-        failed: list[BaseException] = []
+        try:
+            worker = _worker()
+            if not worker.wait_ready(left()):
+                if not worker.alive():
+                    code = worker.process.poll()
+                    _stop_worker()
+                    raise SolverError(f"the backend worker process did not start (exit code {code})")
+                return False, None  # still importing: the next call finds it ready
+            stdin, stdout = worker.process.stdin, worker.process.stdout
+            assert stdin is not None and stdout is not None
+            failed: list[BaseException] = []
 
-        def send() -> None:  # a large request blocks until the worker reads it
-            try:
-                write_message(stdin, (function.__module__, function.__name__, args, kwargs))
-            except (BrokenPipeError, OSError, ValueError) as exc:
-                failed.append(exc)
+            def send() -> None:  # a large request blocks until the worker reads it
+                try:
+                    write_message(stdin, (function.__module__, function.__name__, args, kwargs))
+                except (BrokenPipeError, OSError, ValueError) as exc:
+                    failed.append(exc)
 
-        writer = threading.Thread(target=send, name="mgc-worker-request", daemon=True)
-        writer.start()
-        ready, _, _ = select.select([stdout], [], [], max(0.0, end - time.monotonic()))
-        if not ready:
-            _restart_worker()  # the next call finds a fresh worker (already importing)
+            writer = threading.Thread(target=send, name="mgc-worker-request", daemon=True)
+            writer.start()
+            ready, _, _ = select.select([stdout], [], [], left())
+            if not ready:
+                _restart_worker()  # the next call finds a fresh worker (already importing)
+                writer.join()
+                return False, None
+            answer = read_message(stdout)
             writer.join()
-            return False, None
-        answer = read_message(stdout)
-        writer.join()
+        except KeyboardInterrupt:
+            _stop_worker()  # the solve is abandoned with its process
+            raise
         if answer is None:
             code = worker.process.poll()
             _stop_worker()

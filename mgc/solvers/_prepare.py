@@ -30,10 +30,11 @@ def highs(instance: Any, options: dict[str, Any]) -> None:
 
 
 def cvxpy(instance: Any, options: dict[str, Any]) -> None:
-    """Import cvxpy, or start the worker process a time-limited cvxpy solve runs in."""
-    if options.get("time_limit") is not None:
-        from mgc.solvers._deadline import prepare_child
+    """Start the worker process a cvxpy solve runs in (it imports cvxpy), or import cvxpy
+    here when the solve runs here (:func:`mgc.solvers._deadline.use_child`)."""
+    from mgc.solvers._deadline import prepare_child, use_child
 
+    if use_child(options.get("time_limit")):
         prepare_child()
     else:
         import cvxpy as _  # noqa: F401

@@ -1,7 +1,8 @@
 """The backend worker process: ``python -m mgc.solvers._worker`` (see :mod:`mgc.solvers._deadline`).
 
 It imports cvxpy once, says ``("ready", pid)``, then answers requests on its standard
-input until it closes: each
+input until it closes (it ignores Ctrl-C, which its parent answers by killing it, and dies
+with its parent): each
 request is a length-prefixed pickle ``(module, function, args, kwargs)``, each answer a
 length-prefixed pickle ``("ok", value)`` or ``("error", exception)``. File descriptor 1 is
 pointed at /dev/null (HiGHS prints a banner there); the answers go to a copy of it.
@@ -37,6 +38,12 @@ def write_message(stream, message: object) -> None:
 
 
 def main() -> int:  # pragma: no cover - runs in the worker process
+    import signal
+
+    from mgc.studies.executors import die_with_parent
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the parent, which kills us
+    die_with_parent()  # and a parent killed outright takes us with it
     answers = os.fdopen(os.dup(1), "wb")
     devnull = os.open(os.devnull, os.O_WRONLY)
     os.dup2(devnull, 1)

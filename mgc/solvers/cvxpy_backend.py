@@ -47,19 +47,22 @@ def solve_cvxpy(
     (plus :data:`mgc.solvers._deadline.GRACE`): cvxpy's compilation and Clarabel's set-up do
     not look at the clock (40 s on the 6-robot ``lp-gap`` LP), so this is the only way to
     keep the limit; the answer is then ``user_limit`` with no values. Without a limit it runs
-    here.
+    in that process too when called from the main thread, so that Ctrl-C stops it (Clarabel
+    does not return to Python before it is done), else here
+    (:func:`mgc.solvers._deadline.use_child`).
     """
-    if time_limit is None:
-        return _solve_here(form, integer=integer, solver=solver, options=options)
-    from mgc.solvers._deadline import run_in_child
+    from mgc.solvers._deadline import run_in_child, use_child
 
+    if not use_child(time_limit):
+        return _solve_here(form, integer=integer, solver=solver, options=options)
     t0 = time.perf_counter()
-    at = time.monotonic() + float(time_limit)
+    at = None if time_limit is None else time.monotonic() + float(time_limit)
     answered, answer = run_in_child(
         _solve_here, (form,), {"integer": integer, "solver": solver, "options": options,
-                               "deadline": at}, float(time_limit))
+                               "deadline": at}, None if time_limit is None else float(time_limit))
     if answered:
         return answer
+    assert time_limit is not None  # without a limit the worker answers or raises
     waited = time.perf_counter() - t0
     return BackendAnswer(
         raw_status="user_limit", limit="time", finished=False, values=None, row_duals=None,
