@@ -1,6 +1,6 @@
 """Reading and writing files: regular files only, capped reads, versioned JSON documents, atomic writes.
 
-Reading (:func:`read_text`, :func:`read_document`)
+Reading (:func:`read_text`, :func:`read_bytes`, :func:`read_document`)
     Only a *regular file* is read: the path is checked with ``os.stat`` and opened with
     ``O_NONBLOCK``, then checked again on the open descriptor, so a FIFO, a socket, a device
     such as ``/dev/urandom`` or a directory is a clear error and never blocks. Reads are capped:
@@ -51,7 +51,7 @@ from typing import Any
 
 from mgc.errors import FormatError, InvalidArgumentError
 
-__all__ = ["read_document", "parse_document", "read_text", "check_depth", "check_text",
+__all__ = ["read_document", "parse_document", "read_text", "read_bytes", "check_depth", "check_text",
            "write_text_atomic", "write_bytes_atomic", "check_output_path",
            "remove_temporary_files", "max_read_bytes", "pid_alive", "MAX_DEPTH", "JSON_MEMORY_FACTOR",
            "GZIP_MAX_RATIO", "GZIP_MIN_ALLOWANCE"]
@@ -159,11 +159,9 @@ def _gunzip(fh: Any, compressed: int, source: str, limit: int) -> bytes:
     return b"".join(parts)
 
 
-def read_text(path: str | os.PathLike[str], *, max_bytes: int | None = None) -> str:
-    """The UTF-8 text of the regular file ``path`` (gunzipped when it is gzip data).
-
-    ``max_bytes`` caps the (decompressed) text; default :func:`max_read_bytes`. See the module
-    docstring for what is refused and how.
+def read_bytes(path: str | os.PathLike[str], *, max_bytes: int | None = None) -> bytes:
+    """The bytes of the regular file ``path`` (gunzipped when it is gzip data), for binary
+    formats (``.npy``, ``.npz``); the checks and caps of :func:`read_text`, without decoding.
     """
     source = os.fspath(path)
     if not isinstance(source, str):
@@ -185,11 +183,22 @@ def read_text(path: str | os.PathLike[str], *, max_bytes: int | None = None) -> 
                 raise _too_big(source, "the file has more bytes", limit)
     if not raw.strip():
         raise FormatError("", source, "the file is empty", source=source)
+    return raw
+
+
+def read_text(path: str | os.PathLike[str], *, max_bytes: int | None = None) -> str:
+    """The UTF-8 text of the regular file ``path`` (gunzipped when it is gzip data).
+
+    ``max_bytes`` caps the (decompressed) text; default :func:`max_read_bytes`. See the module
+    docstring for what is refused and how.
+    """
+    raw = read_bytes(path, max_bytes=max_bytes)
+    source = os.fspath(path)
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise FormatError("", source, f"not UTF-8 text: {exc.reason} at byte {exc.start}",
-                          source=source) from None
+        raise FormatError("", str(source), f"not UTF-8 text: {exc.reason} at byte {exc.start}",
+                          source=str(source)) from None
 
 
 def read_document(path: str | os.PathLike[str], expected_format: str) -> tuple[dict, int]:
