@@ -44,6 +44,29 @@ def _seed(text: str) -> int:
 _TYPES = {"int": int, "float": float, "str": str, "floats": _floats}
 
 
+def add_parameter(group, param) -> None:
+    """Add the option of a generator parameter (:class:`mgc.generators.registry.Param`) to an
+    argparse parser or group: ``--name-with-dashes``, its type, accepted values and default
+    (the parser's default is the parameter's, and the help shows it once:
+    :func:`~mgc.generators.registry.option_help`). ``mgc import positions`` reuses it for the
+    geometric generator's motion and quality options."""
+    from mgc.generators.registry import option_help
+
+    flag = "--" + param.name.replace("_", "-")
+    if param.type == "bool":
+        group.add_argument(flag, dest=param.name, action=argparse.BooleanOptionalAction,
+                           default=param.default, help=option_help(param))
+        return
+    type_ = _TYPES[param.type]
+    if param.optional:
+        type_ = _optional(type_)
+    # A closed set of values is shown by argparse as {a,b,c} (no metavar to hide it).
+    extra = {"choices": param.choices} if param.choices else {"metavar": param.name.upper()}
+    group.add_argument(flag, dest=param.name, type=type_,
+                       default=argparse.SUPPRESS if param.required else param.default,
+                       required=param.required, help=option_help(param), **extra)
+
+
 def configure(parser: argparse.ArgumentParser) -> None:
     from mgc.generators.registry import KINDS
 
@@ -53,20 +76,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         p = sub.add_parser(kind.name, help=kind.help, description=kind.help)
         group = p.add_argument_group(f"{kind.name} parameters")
         for param in kind.params:
-            flag = "--" + param.name.replace("_", "-")
-            if param.type == "bool":
-                group.add_argument(flag, dest=param.name, action=argparse.BooleanOptionalAction,
-                                   default=argparse.SUPPRESS,
-                                   help=f"{param.help} (default: {param.default})")
-                continue
-            type_ = _TYPES[param.type]
-            if param.optional:
-                type_ = _optional(type_)
-            extra = {"choices": param.choices} if param.choices else {}
-            default_text = "required" if param.required else f"default: {param.default}"
-            group.add_argument(flag, dest=param.name, type=type_, default=argparse.SUPPRESS,
-                               required=param.required, metavar=param.name.upper(),
-                               help=f"{param.help} ({default_text})", **extra)
+            add_parameter(group, param)
         p.add_argument("--seed", type=_seed, default=None,
                        help="random seed (default: a fresh one, recorded and printed)")
         p.add_argument("-o", "--output", required=True, metavar="FILE",

@@ -12,28 +12,29 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sizes", default="2x2x2,2x2x4,3x3x6", metavar="KxMxN,...",
                         help="most robots x trajectories x targets, comma-separated (default 2x2x2,2x2x4,3x3x6)")
     parser.add_argument("--objective", action="append", default=None, metavar="RATIO",
-                        help="greedy/opt (default), opt/lp, METHOD/opt, METHOD, or 'all' for every "
-                             "registered method (repeatable)")
+                        help="greedy/opt, opt/lp, METHOD/opt, METHOD, or 'all' for every "
+                             "registered method (repeatable; default: greedy/opt)")
     parser.add_argument("--exact", action="store_true",
                         help="the exact adversary: the worst weights of every structure by LP, "
                              "structures enumerated (small sizes: a proof) or annealed "
                              "(greedy, lazy-greedy, local-search, non-oblivious-local-search, "
                              "lp-round, opt/lp)")
     parser.add_argument("--quality", default="integer",
-                        help="unweighted, integer (default) or uniform (sampling only)")
+                        help="quality model of the sampling search: unweighted, integer or uniform "
+                             "(default: integer)")
     parser.add_argument("--levels", type=int, default=None, metavar="L",
                         help="sampling: quality levels 0..L; --exact: at most L distinct "
                              "qualities per target (1: weighted set systems; default any)")
     parser.add_argument("--max-structures", type=int, default=None, metavar="N",
                         help="--exact: enumerate a size when it has at most N structures "
                              "(default 3000)")
-    parser.add_argument("--density", type=float, default=0.3, help="share of non-zeros in random starts")
+    parser.add_argument("--density", type=float, default=0.3, help="share of non-zeros in random starts (default: 0.3)")
     budget = parser.add_mutually_exclusive_group()
     budget.add_argument("--solves", type=int, default=None, metavar="N",
-                        help="budget per search: solver calls (default 2000), or LP solves "
-                             "with --exact (default 20000)")
+                        help="budget per search: solver calls, or LP solves with --exact "
+                             "(default: 2000, 20000 with --exact)")
     budget.add_argument("--seconds", type=float, default=None, metavar="S", help="budget in seconds per search")
-    parser.add_argument("--strategy", default="anneal", help="anneal (default), hypothesis or both")
+    parser.add_argument("--strategy", default="anneal", help="anneal, hypothesis or both (default: anneal)")
     parser.add_argument("--hypothesis-targeted", action="store_true",
                         help="add hypothesis' targeted phase (slower on small sizes)")
     parser.add_argument("--seed", type=int, default=0, help="the seed (default 0)")

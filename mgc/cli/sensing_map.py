@@ -53,7 +53,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="maximum roll and pitch error, ± degrees (default 3.75 = pi/48)")
     parser.add_argument("--grid", type=int, default=41, help="grid points per axis (default 41)")
     parser.add_argument("--statistic", choices=("max", "nominal"), default="max",
-                        help="max over possible measurements (the paper's) or the nominal pixel")
+                        help="max over possible measurements (the paper's) or the nominal pixel "
+                             "(default: max)")
 
 
 def run(args: argparse.Namespace) -> int:

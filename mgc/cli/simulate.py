@@ -51,7 +51,9 @@ _FLAGS = (
     ("--track-timeout", "track_timeout", float, "seconds unseen before a track is lost "
                                                 "(default: one round)"),
     ("--time-limit", "time_limit", float, "planner seconds per round (exact methods)"),
-    ("--quality", "quality", str, "mgc.sensing quality kind (default inverse-min-distance)"),
+    ("--quality", "quality", str, "mgc.sensing quality kind: binary-footprint, inverse-area, "
+                                  "inverse-distance or inverse-min-distance (default "
+                                  "inverse-min-distance)"),
 )
 
 
@@ -67,7 +69,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the mgc-simulation document")
     parser.add_argument("--trace", metavar="FILE.csv", help="write the trace CSV")
     parser.add_argument("--plot", metavar="FILE", help="draw the trial (.png, .pdf, .svg, ...)")
-    parser.add_argument("--dpi", type=float, default=None, help="resolution of a raster plot")
+    parser.add_argument("--dpi", type=float, default=None, help="resolution of a raster plot (default: the house style's 200)")
 
 
 def _parameters(args: argparse.Namespace) -> dict:

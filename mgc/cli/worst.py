@@ -25,7 +25,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     budget.add_argument("--seconds", type=float, default=None, metavar="S", help="seconds per cell")
     parser.add_argument("--max-structures", type=int, default=None, metavar="N",
                         help="enumerate a size when it has at most N structures (default 3000)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the annealing over structures")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the annealing over structures (default: 0)")
     parser.add_argument("--save", metavar="DIR", help="write each cell's worst instance to DIR")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 

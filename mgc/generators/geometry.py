@@ -60,19 +60,23 @@ import numpy as np
 
 from mgc.errors import InvalidArgumentError
 from mgc.generators._common import generator_meta, resolve_rng, round_qualities
+from mgc.generators.registry import get_kind
 from mgc.instance import Instance, check_fits
 from mgc.validation import check_choice, check_float, check_int
 
-__all__ = ["geometric", "scene", "cover", "Scene", "MOTIONS", "TARGET_LAYOUTS",
+__all__ = ["geometric", "scene", "scene_from_positions", "from_positions", "cover", "Scene", "MOTIONS", "TARGET_LAYOUTS",
            "ROBOT_LAYOUTS", "QUALITIES", "QUALITY_ALIASES", "motion_primitives"]
 
 NAME = "geometric"
 VERSION = 1
 
-MOTIONS = ("radial", "grid4", "offsets", "graph")
-TARGET_LAYOUTS = ("uniform", "clustered", "near-robots")
-ROBOT_LAYOUTS = ("uniform", "grid")
-QUALITIES = ("inverse-min-distance", "binary", "linear", "sensing:<kind>")
+# The accepted values are the registry's (one description of the generator's parameters).
+_PARAMS = get_kind(NAME)
+MOTIONS: tuple[str, ...] = _PARAMS.param("motion").choices or ()
+TARGET_LAYOUTS: tuple[str, ...] = _PARAMS.param("targets").choices or ()
+ROBOT_LAYOUTS: tuple[str, ...] = _PARAMS.param("robots").choices or ()
+QUALITIES: tuple[str, ...] = tuple(
+    v for v in _PARAMS.param("quality").values or () if not v.startswith("sensing:")) + ("sensing:<kind>",)
 
 #: Former names of qualities, still accepted (the instance's meta records the new name).
 QUALITY_ALIASES = {"inverse-distance": "inverse-min-distance"}
@@ -161,7 +165,8 @@ def motion_primitives(motion: str, m: int, step: float) -> tuple[np.ndarray, tup
 
 
 def _grid_paths(side: float, step: float, robots_xy: np.ndarray, m: int, horizon: int,
-                obstacles: float, gen: np.random.Generator) -> tuple[list[np.ndarray], list[tuple[str, ...]], np.ndarray]:
+                obstacles: float, gen: np.random.Generator,
+                origin: tuple[float, float] = (0.0, 0.0)) -> tuple[list[np.ndarray], list[tuple[str, ...]], np.ndarray]:
     """Polylines on a networkx grid graph: stay plus up to m - 1 simple paths of ``horizon``
     edges from the robot's node (chosen at random when there are more)."""
     import networkx as nx
@@ -170,6 +175,8 @@ def _grid_paths(side: float, step: float, robots_xy: np.ndarray, m: int, horizon
     graph = nx.grid_2d_graph(cells, cells)
     nodes = sorted(graph.nodes)
     node_xy = np.array(nodes, dtype=np.float64) * step
+    if origin != (0.0, 0.0):
+        node_xy = node_xy + np.asarray(origin)
     snapped_idx = np.argmin(((robots_xy[:, None, :] - node_xy[None, :, :]) ** 2).sum(-1), axis=1) \
         if len(nodes) * len(robots_xy) <= 4_000_000 else _snap_tree(node_xy, robots_xy)
     starts = {nodes[i] for i in snapped_idx}
@@ -196,7 +203,7 @@ def _grid_paths(side: float, step: float, robots_xy: np.ndarray, m: int, horizon
             pick = np.sort(gen.choice(len(paths), size=m - 1, replace=False))
             paths = [paths[p] for p in pick]
         chosen = [(start,)] + paths
-        polylines.extend(np.array(p, dtype=np.float64) * step for p in chosen)
+        polylines.extend(np.array(p, dtype=np.float64) * step + np.asarray(origin) for p in chosen)
         names.append(("stay", *("-".join(_step_name(a, b) for a, b in zip(p[:-1], p[1:])) for p in paths)))
     return polylines, names, node_xy[snapped_idx]
 
@@ -224,6 +231,114 @@ def _along(polyline: np.ndarray, fractions: np.ndarray) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------- the scene
+def _motion_options(m: Any, motion: Any, step: Any, horizon: Any, obstacles: Any, samples: Any,
+                    altitude: Any, altitudes: Any, target_speed: Any) -> dict[str, Any]:
+    """Check the motion options (shared by :func:`scene` and :func:`scene_from_positions`);
+    returns them normalised, with ``levels`` the altitude levels (``(altitude,)`` without
+    ``altitudes``)."""
+    m = check_int("m", m, minimum=1)
+    motion = check_choice("motion", motion, MOTIONS)
+    step = check_float("step", step, minimum=0.0, strict_minimum=motion == "graph")
+    horizon = check_int("horizon", horizon, minimum=1)
+    obstacles = check_float("obstacles", obstacles, minimum=0.0, maximum=1.0, strict_maximum=True)
+    if motion != "graph" and obstacles:
+        raise InvalidArgumentError("obstacles", obstacles, "applies only to motion='graph'")
+    samples = check_int("samples", samples, minimum=1, maximum=1000)
+    altitude = check_float("altitude", altitude, minimum=0.0)
+    if altitudes is None:
+        levels: tuple[float, ...] = (altitude,)
+    else:
+        if isinstance(altitudes, (int, float)):
+            altitudes = (altitudes,)
+        try:
+            levels = tuple(check_float(f"altitudes[{i}]", a, minimum=0.0) for i, a in enumerate(altitudes))
+        except TypeError:
+            raise InvalidArgumentError("altitudes", altitudes, "must be a list of numbers") from None
+        if not levels:
+            raise InvalidArgumentError("altitudes", altitudes, "must list at least one altitude")
+        if len(set(levels)) != len(levels):
+            raise InvalidArgumentError("altitudes", altitudes, "must not repeat an altitude")
+        if m % len(levels):
+            raise InvalidArgumentError(
+                "m", m, f"must be a multiple of the {len(levels)} altitude levels")
+    target_speed = check_float("target_speed", target_speed, minimum=0.0)
+    return {"m": m, "motion": motion, "step": step, "horizon": horizon, "obstacles": obstacles,
+            "samples": samples, "altitude": altitude, "altitudes": altitudes is not None,
+            "levels": levels, "target_speed": target_speed}
+
+
+def _headings(gen: np.random.Generator, n: int, speed: float) -> np.ndarray | None:
+    """Random constant velocities of length ``speed`` (None when 0)."""
+    if speed <= 0:
+        return None
+    heading = gen.random(n) * 2 * np.pi
+    return speed * np.column_stack([np.cos(heading), np.sin(heading)])
+
+
+def _assemble(side: float, rxy: np.ndarray, z0: np.ndarray, txy: np.ndarray,
+              vel: np.ndarray | None, opts: dict[str, Any], gen: np.random.Generator,
+              origin: tuple[float, float] = (0.0, 0.0)) -> Scene:
+    """The :class:`Scene` of robots at ``rxy`` (start altitudes ``z0``) and targets at ``txy``
+    moving ``vel`` per round: candidate trajectories and pose samples (``opts`` from
+    :func:`_motion_options`; the graph of ``motion="graph"`` spans ``origin + [0, side]^2``)."""
+    k, n = rxy.shape[0], txy.shape[0]
+    motion, step, samples, levels = opts["motion"], opts["step"], opts["samples"], opts["levels"]
+    per_level = opts["m"] // len(levels)
+    frac = _fractions(samples)
+    if vel is not None:
+        tpos = txy[None, :, :] + frac[:, None, None] * vel[None, :, :]
+    else:
+        tpos = np.broadcast_to(txy, (samples, n, 2))
+    tpos = np.ascontiguousarray(tpos)
+
+    # Candidate trajectories.
+    if motion == "graph":
+        polylines, names_per_robot, rxy = _grid_paths(side, step, rxy, per_level, opts["horizon"],
+                                                      opts["obstacles"], gen, origin)
+        counts_h = np.array([len(nm) for nm in names_per_robot])
+        xy_h = np.stack([_along(p, frac) for p in polylines]) if polylines else np.zeros((0, samples, 2))
+        heads = np.array([_heading(p) for p in polylines])
+    else:
+        disp, prim_names = motion_primitives(motion, per_level, step)
+        counts_h = np.full(k, len(disp))
+        names_per_robot = [prim_names] * k
+        xy_h = (rxy[:, None, None, :] + frac[None, None, :, None] * disp[None, :, None, :]).reshape(-1, samples, 2)
+        heads = np.tile(np.arctan2(disp[:, 1], disp[:, 0]), k)
+    # Expand by altitude level: candidate (robot, level, primitive).
+    L = len(levels)
+    h_off = np.zeros(k + 1, dtype=np.int64)
+    np.cumsum(counts_h, out=h_off[1:])
+    rows_h = np.concatenate([np.tile(np.arange(h_off[j], h_off[j + 1]), L) for j in range(k)]) \
+        if L > 1 else np.arange(h_off[-1])
+    level_of = np.concatenate([np.repeat(np.arange(L), counts_h[j]) for j in range(k)]) \
+        if L > 1 else np.zeros(h_off[-1], dtype=np.int64)
+    c = rows_h.size
+    start = np.repeat(z0, counts_h * L)[:, None]
+    target_z = np.asarray(levels)[level_of][:, None] if opts["altitudes"] else start
+    z = start + (target_z - start) * frac[None, :]
+    poses = np.zeros((c, samples, 6))
+    poses[:, :, :2] = xy_h[rows_h]
+    poses[:, :, 2] = z
+    poses[:, :, 5] = heads[rows_h][:, None]
+    offsets = np.zeros(k + 1, dtype=np.int64)
+    np.cumsum(counts_h * L, out=offsets[1:])
+    names: list[str] = []
+    for j in range(k):
+        for lv in levels if L > 1 else (None,):
+            names.extend(nm if lv is None else f"{nm}@{lv:g}" for nm in names_per_robot[j])
+    robots_xyz = np.column_stack([rxy, z0])
+    return Scene(side=side, robots=robots_xyz, targets=tpos, poses=poses, offsets=offsets,
+                 trajectory_names=tuple(names))
+
+
+def _motion_params(opts: dict[str, Any]) -> dict[str, Any]:
+    out = {key: opts[key] for key in ("motion", "step", "horizon", "obstacles", "samples",
+                                      "altitude")}
+    out["altitudes"] = list(opts["levels"]) if opts["altitudes"] else None
+    out["target_speed"] = opts["target_speed"]
+    return out
+
+
 def scene(
     k: int,
     m: int,
@@ -266,36 +381,14 @@ def scene(
     else:
         clusters = check_int("clusters", clusters, minimum=1)
     spread = check_float("spread", spread, minimum=0.0)
-    step = check_float("step", step, minimum=0.0, strict_minimum=motion == "graph")
-    horizon = check_int("horizon", horizon, minimum=1)
-    obstacles = check_float("obstacles", obstacles, minimum=0.0, maximum=1.0, strict_maximum=True)
-    if motion != "graph" and obstacles:
-        raise InvalidArgumentError("obstacles", obstacles, "applies only to motion='graph'")
-    samples = check_int("samples", samples, minimum=1, maximum=1000)
-    altitude = check_float("altitude", altitude, minimum=0.0)
-    if altitudes is None:
-        levels = (altitude,)
-    else:
-        if isinstance(altitudes, (int, float)):
-            altitudes = (altitudes,)
-        try:
-            levels = tuple(check_float(f"altitudes[{i}]", a, minimum=0.0) for i, a in enumerate(altitudes))
-        except TypeError:
-            raise InvalidArgumentError("altitudes", altitudes, "must be a list of numbers") from None
-        if not levels:
-            raise InvalidArgumentError("altitudes", altitudes, "must list at least one altitude")
-        if len(set(levels)) != len(levels):
-            raise InvalidArgumentError("altitudes", altitudes, "must not repeat an altitude")
-        if m % len(levels):
-            raise InvalidArgumentError(
-                "m", m, f"must be a multiple of the {len(levels)} altitude levels")
-    target_speed = check_float("target_speed", target_speed, minimum=0.0)
+    opts = _motion_options(m, motion, step, horizon, obstacles, samples, altitude, altitudes,
+                           target_speed)
+    samples, levels = opts["samples"], opts["levels"]
     # Poses (c x T x 6) and target tracks (T x n x 2) come first: refuse what cannot fit.
     check_fits(n, k * m, 0, extra_bytes=48 * k * m * samples + 16 * n * samples)
     gen, seed = resolve_rng(rng)
-    per_level = m // len(levels)
     if motion != "graph":
-        disp, prim_names = motion_primitives(motion, per_level, step)  # validates m first
+        motion_primitives(motion, m // len(levels), opts["step"])  # validates m first
 
     # Robots.
     if robots == "uniform":
@@ -316,56 +409,89 @@ def scene(
             centres = rxy
         which = gen.integers(0, len(centres), size=n)
         txy = np.clip(centres[which] + gen.normal(0.0, 1.0, (n, 2)) * spread, 0.0, side)
-    frac = _fractions(samples)
-    if target_speed > 0:
-        heading = gen.random(n) * 2 * np.pi
-        vel = target_speed * np.column_stack([np.cos(heading), np.sin(heading)])
-        tpos = txy[None, :, :] + frac[:, None, None] * vel[None, :, :]
-    else:
-        tpos = np.broadcast_to(txy, (samples, n, 2))
-    tpos = np.ascontiguousarray(tpos)
-
-    # Candidate trajectories.
-    if motion == "graph":
-        polylines, names_per_robot, rxy = _grid_paths(side, step, rxy, per_level, horizon,
-                                                      obstacles, gen)
-        counts_h = np.array([len(nm) for nm in names_per_robot])
-        xy_h = np.stack([_along(p, frac) for p in polylines]) if polylines else np.zeros((0, samples, 2))
-        heads = np.array([_heading(p) for p in polylines])
-    else:
-        counts_h = np.full(k, len(disp))
-        names_per_robot = [prim_names] * k
-        xy_h = (rxy[:, None, None, :] + frac[None, None, :, None] * disp[None, :, None, :]).reshape(-1, samples, 2)
-        heads = np.tile(np.arctan2(disp[:, 1], disp[:, 0]), k)
-    # Expand by altitude level: candidate (robot, level, primitive).
-    L = len(levels)
-    h_off = np.zeros(k + 1, dtype=np.int64)
-    np.cumsum(counts_h, out=h_off[1:])
-    rows_h = np.concatenate([np.tile(np.arange(h_off[j], h_off[j + 1]), L) for j in range(k)]) \
-        if L > 1 else np.arange(h_off[-1])
-    level_of = np.concatenate([np.repeat(np.arange(L), counts_h[j]) for j in range(k)]) \
-        if L > 1 else np.zeros(h_off[-1], dtype=np.int64)
-    c = rows_h.size
-    z = altitude + (np.asarray(levels)[level_of][:, None] - altitude) * frac[None, :]
-    poses = np.zeros((c, samples, 6))
-    poses[:, :, :2] = xy_h[rows_h]
-    poses[:, :, 2] = z
-    poses[:, :, 5] = heads[rows_h][:, None]
-    offsets = np.zeros(k + 1, dtype=np.int64)
-    np.cumsum(counts_h * L, out=offsets[1:])
-    names: list[str] = []
-    for j in range(k):
-        for lv in levels if L > 1 else (None,):
-            names.extend(nm if lv is None else f"{nm}@{lv:g}" for nm in names_per_robot[j])
-    robots_xyz = np.column_stack([rxy, np.full(k, altitude)])
+    vel = _headings(gen, n, opts["target_speed"])
+    sc = _assemble(side, rxy, np.full(k, opts["altitude"]), txy, vel, opts, gen)
     params = {"k": k, "m": m, "n": n, "side": side, "area_per_robot": area_per_robot,
               "targets": targets, "clusters": clusters, "spread": spread, "robots": robots,
-              "motion": motion, "step": step, "horizon": horizon, "obstacles": obstacles,
-              "samples": samples, "altitude": altitude,
-              "altitudes": list(levels) if altitudes is not None else None,
-              "target_speed": target_speed}
-    sc = Scene(side=side, robots=robots_xyz, targets=tpos, poses=poses, offsets=offsets,
-               trajectory_names=tuple(names))
+              **_motion_params(opts)}
+    return sc, params, seed
+
+
+def scene_from_positions(
+    robots: Any,
+    targets: Any,
+    *,
+    m: int,
+    motion: str = "radial",
+    step: float = 1.0,
+    horizon: int = 2,
+    obstacles: float = 0.0,
+    samples: int = 5,
+    altitude: float = 3.5,
+    altitudes: Any = None,
+    target_speed: float = 0.0,
+    velocities: Any = None,
+    rng: Any = None,
+) -> tuple[Scene, dict[str, Any], int | None]:
+    """The :class:`Scene` of given robot and target positions; returns ``(scene,
+    normalised_parameters, seed)``.
+
+    ``robots`` is ``(k, 2)`` ground positions ``(x, y)`` (flying at ``altitude``) or ``(k, 3)``
+    with each robot's start altitude ``z``; ``targets`` is ``(n, 2)``. ``velocities``
+    (``(n, 2)``, metres per round) predicts each target's motion over the round; instead,
+    ``target_speed`` draws random headings as :func:`geometric` does (seeded by ``rng``).
+    The motion options are :func:`geometric`'s; with ``motion="graph"`` the grid spans the
+    bounding box of the robots and targets. Coordinates are metres in any frame (only
+    distances matter).
+    """
+    def _array(field: str, value: Any, widths: tuple[int, ...]) -> np.ndarray:
+        try:
+            arr = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InvalidArgumentError(field, value, "must be an array of numbers") from None
+        if arr.ndim != 2 or arr.shape[1] not in widths:
+            raise InvalidArgumentError(field, arr.shape, "must have shape (count, "
+                                       f"{' or '.join(map(str, widths))})")
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            i, j = (int(v) for v in np.argwhere(bad)[0])
+            raise InvalidArgumentError(f"{field}[{i}][{j}]", float(arr[i, j]), "must be finite")
+        return arr
+
+    r = _array("robots", robots, (2, 3))
+    t = _array("targets", targets, (2,))
+    if r.shape[0] == 0:
+        raise InvalidArgumentError("robots", r.shape, "give at least one robot")
+    opts = _motion_options(m, motion, step, horizon, obstacles, samples, altitude, altitudes,
+                           target_speed)
+    k, n = r.shape[0], t.shape[0]
+    vel = None
+    if velocities is not None:
+        if opts["target_speed"] > 0:
+            raise InvalidArgumentError("target_speed", target_speed,
+                                       "give velocities or a target speed, not both")
+        vel = _array("velocities", velocities, (2,))
+        if vel.shape[0] != n:
+            raise InvalidArgumentError("velocities", vel.shape, f"must have one row per target ({n})")
+    z0 = np.full(k, opts["altitude"])
+    if r.shape[1] == 3:
+        neg = np.flatnonzero(r[:, 2] < 0)
+        if neg.size:
+            raise InvalidArgumentError(f"robots[{int(neg[0])}].z", float(r[neg[0], 2]), "must be >= 0")
+        z0 = r[:, 2].copy()
+    check_fits(n, k * opts["m"], 0, extra_bytes=48 * k * opts["m"] * opts["samples"]
+               + 16 * n * opts["samples"])
+    gen, seed = resolve_rng(rng)
+    if opts["motion"] != "graph":
+        motion_primitives(opts["motion"], opts["m"] // len(opts["levels"]), opts["step"])
+    if vel is None:
+        vel = _headings(gen, n, opts["target_speed"])
+    xy = np.vstack([r[:, :2], t])
+    lo = xy.min(axis=0)
+    side = float(max(np.ptp(xy, axis=0).max(), opts["step"], 1e-9))
+    sc = _assemble(side, r[:, :2].copy(), z0, t, vel, opts, gen, origin=(float(lo[0]), float(lo[1])))
+    params = {"k": k, "m": opts["m"], "n": n, **_motion_params(opts),
+              "robot_altitudes": r.shape[1] == 3, "velocities": velocities is not None}
     return sc, params, seed
 
 
@@ -438,12 +564,15 @@ def cover(
     decimals: int | None = None,
     name: str = "",
     meta: dict[str, Any] | None = None,
+    robot_names: Any = None,
+    target_names: Any = None,
 ) -> Instance:
     """The MGC instance of a scene: footprint coverage and the named quality function.
 
     ``radius`` (metres, default 2 when ``fov`` is not given) or ``fov`` (full field-of-view
     angle in degrees; footprint radius ``z tan(fov/2)``) sets the footprint. See the module
-    docstring for ``quality`` and ``c``. ``decimals`` rounds the qualities.
+    docstring for ``quality`` and ``c``. ``decimals`` rounds the qualities. ``robot_names``
+    and ``target_names`` name the scene's robots and targets (default ``r{j}``, ``t{i}``).
     """
     if radius is not None and fov is not None:
         raise InvalidArgumentError("fov", fov, "give a footprint radius or a field of view, not both")
@@ -488,7 +617,8 @@ def cover(
     indptr = np.zeros(n_cand + 1, dtype=np.int64)
     np.cumsum(np.bincount(cand, minlength=n_cand), out=indptr[1:])
     return Instance.from_csr(indptr, tgt, q, sc.offsets, n, trajectory_names=sc.trajectory_names,
-                             name=name, meta=meta)
+                             robot_names=robot_names, target_names=target_names, name=name,
+                             meta=meta)
 
 
 def _sensing_qualities(sc: Scene, kind: str, cand: np.ndarray, tgt: np.ndarray):
@@ -658,3 +788,64 @@ def geometric(
         params["decimals"] = check_int("decimals", decimals, minimum=0, maximum=15)
     return cover(sc, radius=radius, fov=fov, quality=quality, c=c, decimals=decimals, name=name,
                  meta=generator_meta(NAME, VERSION, params, seed))
+
+
+#: The version of the ``positions`` recipe recorded in the meta of :func:`from_positions`.
+POSITIONS_VERSION = 1
+
+
+def from_positions(
+    robots: Any,
+    targets: Any,
+    *,
+    velocities: Any = None,
+    rng: Any = 0,
+    name: str = "positions",
+    robot_names: Any = None,
+    target_names: Any = None,
+    meta: dict[str, Any] | None = None,
+    **options: Any,
+) -> Instance:
+    """The instance of given robot and target positions, with :func:`geometric`'s motion and
+    quality options (``m`` is required; the accepted names are
+    :data:`mgc.generators.registry.POSITION_PARAMS`, their defaults :func:`geometric`'s).
+
+    ``robots`` is ``(k, 2)`` or ``(k, 3)`` (a start altitude per robot), ``targets`` ``(n, 2)``,
+    ``velocities`` ``(n, 2)`` metres per round or None (see :func:`scene_from_positions`).
+    ``rng`` seeds what is random (random target headings with ``target_speed``, the paths of
+    ``motion="graph"``); the default 0 makes the same positions give the same instance.
+    ``meta`` is merged into the recorded meta (``mgc import`` records the source files).
+
+    >>> inst = from_positions([[0, 0], [10, 0]], [[0.5, 0], [9, 1], [30, 30]], m=9)
+    >>> inst.n_robots, inst.n_candidates, inst.n_targets
+    (2, 18, 3)
+    >>> inst.meta["generator"], inst.meta["parameters"]["motion"]
+    ('positions', 'radial')
+    """
+    from mgc.generators.registry import POSITION_PARAMS
+
+    for key in options:
+        if key not in POSITION_PARAMS:
+            raise InvalidArgumentError(key, options[key], "not an option of positions (its "
+                                       f"options: {', '.join(POSITION_PARAMS)})")
+    if "m" not in options:
+        raise InvalidArgumentError("m", None, "required: candidate trajectories per robot")
+    coverage = ("radius", "fov", "quality", "c", "decimals")
+    motion = {k: v for k, v in options.items() if k not in coverage}
+    cov = {k: v for k, v in options.items() if k in coverage}
+    sc, params, seed = scene_from_positions(robots, targets, velocities=velocities, rng=rng,
+                                            **motion)
+    defaults = {p.name: p.default for p in get_kind(NAME).params if p.name in coverage}
+    cov_params = {**defaults, **cov}
+    if cov_params["radius"] is None and cov_params["fov"] is None:
+        cov_params["radius"] = 2.0
+    if isinstance(cov_params["quality"], str):
+        cov_params["quality"] = QUALITY_ALIASES.get(cov_params["quality"], cov_params["quality"])
+    for key in ("radius", "fov", "c"):
+        v = cov_params[key]
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            cov_params[key] = float(v)
+    record = generator_meta("positions", POSITIONS_VERSION, {**params, **cov_params}, seed,
+                            **(meta or {}))
+    return cover(sc, name=name, meta=record, robot_names=robot_names, target_names=target_names,
+                 **cov)

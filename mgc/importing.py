@@ -1,0 +1,674 @@
+"""Your own data in: instances from robot and target positions, or from a quality matrix.
+
+Two ways in (``mgc import positions`` and ``mgc import matrix`` on the command line):
+
+**Positions** (:func:`read_positions`, :func:`positions_instance`): a CSV of robot positions
+and a CSV of target positions (metres, any frame: only distances matter), turned into an
+instance with the geometric generator's motion and quality options
+(:func:`mgc.generators.geometry.from_positions`; the option names, accepted values and
+defaults are :data:`mgc.generators.registry.POSITION_PARAMS` of the ``geometric`` kind).
+
+=============  ==========================================================================
+robots CSV     columns ``x, y`` and optionally ``z`` (the robot's start altitude; default
+               ``altitude``) and ``name``
+targets CSV    columns ``x, y`` and optionally ``vx, vy`` (predicted displacement over the
+               round, metres; instead of ``target_speed``) and ``name``
+=============  ==========================================================================
+
+A header row names the columns (in any order, any case); without one, the columns are
+``x, y[, z]`` for robots and ``x, y[, vx, vy]`` for targets. A targets file with a header
+and no rows has no targets.
+
+**A quality matrix** (:func:`read_matrix`): qualities ``q[j][x][i] >= 0`` of robot j's
+trajectory x for target i, zero meaning "not covered".
+
+============================  ===============================================================
+``.npy``                      a ``(k, m, n)`` array, or a 2-D ``(rows, n)`` array whose rows
+                              are the robots' trajectories robot by robot, grouped by
+                              ``trajectories=M`` (every robot M rows) or ``M1,M2,...``
+``.npz`` (``numpy.savez``)    ``qualities`` (3-D or 2-D, or the file's only array), and for
+                              2-D optionally ``offsets`` (k + 1 row offsets) or ``robot``
+                              (the robot index of each row, non-decreasing)
+``.npz`` (scipy sparse)       a sparse ``(rows, n)`` matrix written by
+                              ``scipy.sparse.save_npz`` (CSR, CSC or COO), with
+                              ``trajectories=``
+CSV, wide                     one row per trajectory, one column per target; an optional
+                              header names the targets, and its columns ``robot`` and
+                              ``trajectory`` (if present) give each row's robot (rows of one
+                              robot together) and trajectory name; an empty cell is 0.
+                              Without a robot column, ``trajectories=`` groups the rows.
+CSV, long (sparse)            a header with ``robot, trajectory, target, quality``: one row
+                              per covered (trajectory, target) pair; robots and trajectories
+                              in order of first appearance; targets by index when every target
+                              label is an integer >= 0 (n = the largest + 1), else by name in
+                              order of first appearance; a row with empty ``target`` and
+                              ``quality`` declares a trajectory that covers nothing.
+============================  ===============================================================
+
+CSV files may be gzip-compressed, use ``,``, ``;`` or tab as separator, and hold ``#``
+comment lines. Every file is read through :mod:`mgc.files` (regular files only, capped
+reads); every problem is one :class:`~mgc.errors.FormatError` naming the file, the line or
+array index, the column and the value (``robots.csv: line 4, column 'y' = 'abc': not a
+number``).
+
+From Python the same instances come from :meth:`mgc.Instance.from_dense` (a ``(k, m, n)``
+array or one ``(m_j, n)`` array per robot) and :meth:`mgc.Instance.from_csr` (sparse rows
+and robot offsets).
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import math
+import os
+import re
+import zipfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mgc.errors import FormatError, InvalidArgumentError
+from mgc.instance import Instance, check_fits
+
+__all__ = ["Positions", "read_positions", "positions_instance", "read_matrix",
+           "parse_trajectories", "MATRIX_SUFFIXES"]
+
+#: File name endings :func:`read_matrix` reads.
+MATRIX_SUFFIXES = (".npy", ".npz", ".csv", ".tsv", ".txt", ".csv.gz", ".tsv.gz", ".txt.gz")
+
+_ROBOT_COLUMNS = ("x", "y", "z", "name")
+_TARGET_COLUMNS = ("x", "y", "vx", "vy", "name")
+
+
+# ---------------------------------------------------------------------- CSV
+@dataclass(frozen=True)
+class _Table:
+    source: str
+    header: tuple[str, ...] | None
+    rows: list[list[str]]
+    lines: list[int]  # the file line of each row
+    sha256: str  # of the (decompressed) text
+
+
+def _read_table(path: str | os.PathLike[str]) -> _Table:
+    """Rows of a CSV file (comments and blank lines dropped), with a header when its first
+    row is not all numbers."""
+    from mgc.files import read_text
+
+    source = os.fsdecode(os.fspath(path))
+    text = read_text(path)
+    digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    first = next((ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")), "")
+    delimiter = ","
+    if "," not in first:
+        delimiter = "\t" if "\t" in first else (";" if ";" in first else ",")
+    reader = csv.reader(io.StringIO(text), delimiter=delimiter, skipinitialspace=True,
+                        strict=True)
+    rows: list[list[str]] = []
+    lines: list[int] = []
+    try:
+        for row in reader:
+            if not row or all(not f.strip() for f in row) or row[0].lstrip().startswith("#"):
+                continue
+            rows.append([f.strip() for f in row])
+            lines.append(reader.line_num)
+    except csv.Error as exc:
+        raise FormatError(f"line {reader.line_num}", "", f"not CSV: {exc}", source=source) from None
+    if not rows:
+        raise FormatError("", source, "no rows (an empty CSV file)", source=source)
+    header = None
+    if any(_number(f) is None for f in rows[0] if f):
+        header = tuple(rows[0])
+        rows, lines = rows[1:], lines[1:]
+        if len(set(h.lower() for h in header)) != len(header):
+            dup = next(h for h in header if [x.lower() for x in header].count(h.lower()) > 1)
+            raise FormatError(f"line {lines[0] - 1 if lines else 1}, header", dup,
+                              "the same column is named twice", source=source)
+    width = len(header) if header is not None else len(rows[0]) if rows else 0
+    for row, line in zip(rows, lines):
+        if len(row) != width:
+            what = "the header's" if header is not None else "the first row's"
+            raise FormatError(f"line {line}", len(row), f"fields, {what} {width}: every row needs "
+                              "the same number of fields", source=source)
+    return _Table(source, header, rows, lines, digest)
+
+
+def _number(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def _column_label(table: _Table, col: int) -> str:
+    return repr(table.header[col]) if table.header is not None else str(col + 1)
+
+
+def _numbers(table: _Table, col: int, *, empty: float | None = None) -> np.ndarray:
+    """Column ``col`` as finite floats; the first bad cell is an error naming line and column."""
+    out = np.empty(len(table.rows))
+    for r, row in enumerate(table.rows):
+        text = row[col]
+        if not text and empty is not None:
+            out[r] = empty
+            continue
+        value = _number(text)
+        if value is None or not math.isfinite(value):
+            why = "not a number" if value is None else "not a finite number"
+            raise FormatError(f"line {table.lines[r]}, column {_column_label(table, col)}", text,
+                              why, source=table.source)
+        out[r] = value
+    return out
+
+
+# ---------------------------------------------------------------------- positions
+@dataclass(frozen=True, eq=False)
+class Positions:
+    """Positions read from a CSV file: ``xy`` ``(n, 2)``; ``z`` ``(n,)`` or None (robots);
+    ``velocities`` ``(n, 2)`` or None (targets); ``names`` or None; ``source`` the file;
+    ``sha256`` of its (decompressed) text."""
+
+    xy: np.ndarray
+    z: np.ndarray | None
+    velocities: np.ndarray | None
+    names: tuple[str, ...] | None
+    source: str
+    sha256: str
+
+    def __len__(self) -> int:
+        return self.xy.shape[0]
+
+    @property
+    def array(self) -> np.ndarray:
+        """``(n, 2)`` or, with altitudes, ``(n, 3)``."""
+        return self.xy if self.z is None else np.column_stack([self.xy, self.z])
+
+
+def read_positions(path: str | os.PathLike[str], *, role: str = "robots") -> Positions:
+    """Read a robots (``role="robots"``) or targets (``role="targets"``) CSV (format in the
+    module docstring)."""
+    from mgc.validation import check_choice
+
+    role = check_choice("role", role, ("robots", "targets"))
+    table = _read_table(path)
+    allowed = _ROBOT_COLUMNS if role == "robots" else _TARGET_COLUMNS
+    if table.header is not None:
+        names = [h.lower() for h in table.header]
+        for col, h in enumerate(names):
+            if h not in allowed:
+                raise FormatError(f"header, column {col + 1}", table.header[col],
+                                  f"not a column of a {role} file (its columns: "
+                                  f"{', '.join(allowed)})", source=table.source)
+        columns = {h: i for i, h in enumerate(names)}
+    else:
+        width = len(table.rows[0])
+        layouts = {2: ("x", "y"), 3: ("x", "y", "z")} if role == "robots" else \
+            {2: ("x", "y"), 4: ("x", "y", "vx", "vy")}
+        if width not in layouts:
+            raise FormatError("line 1", width, f"fields without a header: a {role} file has "
+                              f"{' or '.join(', '.join(v) for v in layouts.values())}",
+                              source=table.source)
+        columns = {h: i for i, h in enumerate(layouts[width])}
+    for need in ("x", "y"):
+        if need not in columns:
+            raise FormatError("header", ",".join(table.header or ()), f"needs a column {need!r}",
+                              source=table.source)
+    if ("vx" in columns) != ("vy" in columns):
+        raise FormatError("header", ",".join(table.header or ()), "give both vx and vy",
+                          source=table.source)
+    if role == "robots" and not table.rows:
+        raise FormatError("", table.source, "no robots: give at least one row", source=table.source)
+    xy = np.column_stack([_numbers(table, columns["x"]), _numbers(table, columns["y"])]) \
+        if table.rows else np.zeros((0, 2))
+    z = None
+    if "z" in columns:
+        z = _numbers(table, columns["z"])
+        neg = np.flatnonzero(z < 0)
+        if neg.size:
+            r = int(neg[0])
+            raise FormatError(f"line {table.lines[r]}, column {_column_label(table, columns['z'])}",
+                              table.rows[r][columns["z"]], "an altitude must be >= 0",
+                              source=table.source)
+    vel = None
+    if "vx" in columns:
+        vel = np.column_stack([_numbers(table, columns["vx"]), _numbers(table, columns["vy"])]) \
+            if table.rows else np.zeros((0, 2))
+    names = None
+    if "name" in columns:
+        names = tuple(row[columns["name"]] for row in table.rows)
+        seen: dict[str, int] = {}
+        for r, nm in enumerate(names):
+            if not nm:
+                raise FormatError(f"line {table.lines[r]}, column 'name'", nm, "a name is empty",
+                                  source=table.source)
+            if nm in seen:
+                raise FormatError(f"line {table.lines[r]}, column 'name'", nm,
+                                  f"the same name as line {seen[nm]}", source=table.source)
+            seen[nm] = table.lines[r]
+    return Positions(xy=xy, z=z, velocities=vel, names=names, source=table.source,
+                     sha256=table.sha256)
+
+
+def positions_instance(robots: str | os.PathLike[str] | Positions,
+                       targets: str | os.PathLike[str] | Positions, *, rng: Any = 0,
+                       name: str | None = None, **options: Any) -> Instance:
+    """The instance of a robots CSV and a targets CSV (paths or :class:`Positions`), with
+    the geometric generator's motion and quality ``options`` (``m`` required; see
+    :func:`mgc.generators.geometry.from_positions`). The meta records both files' names and
+    SHA-256, so an instance says where it came from."""
+    from mgc.generators.geometry import from_positions
+
+    r = robots if isinstance(robots, Positions) else read_positions(robots, role="robots")
+    t = targets if isinstance(targets, Positions) else read_positions(targets, role="targets")
+    sources = {role: {"file": os.path.basename(p.source), "sha256": p.sha256}
+               for role, p in (("robots", r), ("targets", t))}
+    if name is None:
+        name = f"{Path(r.source).name.split('.')[0]}-{Path(t.source).name.split('.')[0]}"
+    try:
+        return from_positions(r.array, t.xy, velocities=t.velocities, rng=rng, name=name,
+                              robot_names=r.names, target_names=t.names,
+                              meta={"sources": sources}, **options)
+    except InvalidArgumentError as exc:
+        if exc.field == "target_speed" and t.velocities is not None:
+            raise InvalidArgumentError("target_speed", exc.value, "the targets file gives vx, "
+                                       "vy: do not also give a target speed",
+                                       source=t.source) from None
+        raise
+
+
+# ---------------------------------------------------------------------- matrices
+def parse_trajectories(value: Any) -> int | tuple[int, ...] | None:
+    """``trajectories=``: None, an int M (every robot M rows), a sequence or ``"M1,M2,..."``."""
+    from mgc.validation import check_int
+
+    if value is None:
+        return None
+    if isinstance(value, str):
+        parts = [p.strip() for p in value.split(",") if p.strip()]
+        try:
+            nums = [int(p) for p in parts]
+        except ValueError:
+            raise InvalidArgumentError("trajectories", value, "must be M or M1,M2,... "
+                                       "(integers >= 1)") from None
+        value = nums[0] if len(nums) == 1 else nums
+    if isinstance(value, Sequence):
+        counts = tuple(check_int(f"trajectories[{j}]", v, minimum=1) for j, v in enumerate(value))
+        if not counts:
+            raise InvalidArgumentError("trajectories", value, "name at least one count")
+        return counts
+    return check_int("trajectories", value, minimum=1)
+
+
+def _offsets_of(rows: int, trajectories: int | tuple[int, ...] | None, source: str,
+                what: str) -> np.ndarray:
+    if trajectories is None:
+        raise InvalidArgumentError("trajectories", None, f"{what} has {rows} rows; say which "
+                                   "belong to which robot with --trajectories M (every robot M "
+                                   "rows) or M1,M2,... (or a robot column or array)",
+                                   source=source)
+    if isinstance(trajectories, int):
+        if rows % trajectories:
+            raise InvalidArgumentError("trajectories", trajectories, f"{rows} rows are not a "
+                                       f"whole number of robots with {trajectories} each",
+                                       source=source)
+        counts = [trajectories] * (rows // trajectories)
+    else:
+        counts = list(trajectories)
+        if sum(counts) != rows:
+            raise InvalidArgumentError("trajectories", ",".join(map(str, counts)),
+                                       f"the counts add up to {sum(counts)}, the matrix has "
+                                       f"{rows} rows", source=source)
+    if not counts:
+        raise FormatError("", source, "no rows: an instance needs at least one robot",
+                          source=source)
+    return np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+
+
+def _check_values(data: np.ndarray, source: str, where) -> None:
+    """Every quality finite and >= 0; ``where(k)`` names flat entry k."""
+    bad = ~np.isfinite(data) | (data < 0)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        raise FormatError(where(k), float(data.flat[k]), "a quality must be a finite number >= 0",
+                          source=source)
+
+
+def _real(arr: np.ndarray, source: str, field: str) -> np.ndarray:
+    if arr.dtype == bool or np.issubdtype(arr.dtype, np.integer) or \
+            np.issubdtype(arr.dtype, np.floating):
+        return arr.astype(np.float64, copy=False)
+    raise FormatError(field, str(arr.dtype), "qualities must be real numbers (bool, int or "
+                      "float arrays)", source=source)
+
+
+def _from_rows(dense: np.ndarray, offsets: np.ndarray, source: str, *, name: str,
+               trajectory_names: Sequence[str] | None = None,
+               target_names: Sequence[str] | None = None,
+               robot_names: Sequence[str] | None = None, meta: dict | None = None) -> Instance:
+    rows, n = dense.shape
+
+    def where(k: int) -> str:
+        r, i = divmod(k, max(n, 1))
+        j = int(np.searchsorted(offsets, r, side="right") - 1)
+        return f"row {r} (robot {j}, trajectory {r - int(offsets[j])}), target {i}"
+
+    _check_values(dense, source, where)
+    check_fits(n, rows, int(np.count_nonzero(dense)))
+    r_idx, c_idx = np.nonzero(dense)
+    indptr = np.zeros(rows + 1, dtype=np.int64)
+    np.cumsum(np.bincount(r_idx, minlength=rows), out=indptr[1:])
+    return Instance.from_csr(indptr, c_idx, dense[r_idx, c_idx], offsets, n, name=name,
+                             trajectory_names=trajectory_names, target_names=target_names,
+                             robot_names=robot_names, meta=meta)
+
+
+def _npy_header(fh: Any, source: str, field: str) -> tuple[tuple[int, ...], np.dtype]:
+    try:
+        version = np.lib.format.read_magic(fh)
+        if version == (1, 0):
+            shape, _, dtype = np.lib.format.read_array_header_1_0(fh)
+        else:
+            shape, _, dtype = np.lib.format.read_array_header_2_0(fh)
+    except (ValueError, OSError, EOFError) as exc:
+        raise FormatError(field, "", f"not a numpy .npy array: {exc}", source=source) from None
+    return shape, dtype
+
+
+def _load_npy(data: bytes, source: str, field: str = "") -> np.ndarray:
+    from mgc.instance import memory_budget_bytes
+
+    shape, dtype = _npy_header(io.BytesIO(data), source, field)
+    if dtype.hasobject:
+        raise FormatError(field, str(dtype), "holds Python objects, which mgc does not load "
+                          "(save numbers: numpy.save(path, array.astype(float)))", source=source)
+    need = int(np.prod(shape, dtype=np.float64)) * 8
+    if need > memory_budget_bytes():
+        raise FormatError(field, list(shape), f"a {need / 2**30:.1f} GiB array does not fit in "
+                          "memory (set MGC_MAX_BYTES to change the limit)", source=source)
+    try:
+        return np.load(io.BytesIO(data), allow_pickle=False)
+    except (ValueError, OSError, EOFError) as exc:
+        raise FormatError(field, list(shape), f"damaged .npy data: {exc}", source=source) from None
+
+
+def _read_npz(data: bytes, source: str) -> dict[str, np.ndarray]:
+    from mgc.files import max_read_bytes
+
+    try:
+        zf = zipfile.ZipFile(io.BytesIO(data))
+        infos = zf.infolist()
+    except (zipfile.BadZipFile, OSError, ValueError) as exc:
+        raise FormatError("", source, f"not a numpy .npz file: {exc}", source=source) from None
+    total = sum(i.file_size for i in infos)
+    if total > max_read_bytes():
+        raise FormatError("", source, f"its arrays expand to {total} bytes, more than the "
+                          f"{max_read_bytes() / 2**20:.0f} MiB mgc reads (set MGC_MAX_BYTES to "
+                          "change the limit)", source=source)
+    out: dict[str, np.ndarray] = {}
+    for info in infos:
+        key = info.filename[:-4] if info.filename.endswith(".npy") else info.filename
+        try:
+            raw = zf.read(info)
+        except (zipfile.BadZipFile, OSError, ValueError, EOFError, NotImplementedError) as exc:
+            raise FormatError(key, "", f"damaged .npz member: {exc}", source=source) from None
+        out[key] = _load_npy(raw, source, key)
+    if not out:
+        raise FormatError("", source, "an .npz file without arrays", source=source)
+    return out
+
+
+def _sparse_npz(arrays: dict[str, np.ndarray], source: str):
+    """The (rows, n) CSR matrix of a scipy.sparse.save_npz file."""
+    import scipy.sparse as sp
+
+    raw = arrays["format"].item() if arrays["format"].size == 1 else arrays["format"]
+    fmt = raw.decode("ascii", "replace") if isinstance(raw, bytes) else str(raw)
+    try:
+        shape = tuple(int(v) for v in arrays["shape"])
+        if fmt in ("csr", "csc"):
+            cls = sp.csr_array if fmt == "csr" else sp.csc_array
+            mat = cls((arrays["data"], arrays["indices"], arrays["indptr"]), shape=shape)
+        elif fmt == "coo":
+            row = arrays.get("row", arrays.get("coords_0"))
+            col = arrays.get("col", arrays.get("coords_1"))
+            mat = sp.coo_array((arrays["data"], (row, col)), shape=shape)
+        else:
+            raise FormatError("format", fmt, "mgc reads sparse csr, csc and coo matrices",
+                              source=source)
+        mat = sp.csr_array(mat)
+        mat.check_format(full_check=True)
+    except FormatError:
+        raise
+    except (KeyError, ValueError, TypeError, IndexError) as exc:
+        raise FormatError("", source, f"not a valid scipy sparse matrix: {exc}",
+                          source=source) from None
+    if len(shape) != 2:
+        raise FormatError("shape", list(shape), "a sparse matrix is 2-D", source=source)
+    mat.sum_duplicates()
+    return mat
+
+
+def _matrix_meta(path: str, digest: str, layout: str) -> dict[str, Any]:
+    return {"generator": "matrix", "generator_version": 1,
+            "parameters": {"layout": layout},
+            "sources": {"matrix": {"file": os.path.basename(path), "sha256": digest}}}
+
+
+def _array_instance(arr: np.ndarray, source: str, trajectories, name: str, meta: dict,
+                    offsets: np.ndarray | None = None, field: str = "") -> Instance:
+    arr = _real(arr, source, field or "dtype")
+    if arr.ndim == 3:
+        k, m, n = arr.shape
+        if trajectories is not None and trajectories != m:
+            raise InvalidArgumentError("trajectories", trajectories, f"the (k, m, n) array has "
+                                       f"m = {m} trajectories per robot", source=source)
+        if k == 0 or m == 0:
+            raise FormatError(field or "shape", list(arr.shape), "a (k, m, n) array needs k >= 1 "
+                              "robots and m >= 1 trajectories", source=source)
+
+        def where(flat: int) -> str:
+            j, rest = divmod(flat, m * max(n, 1))
+            x, i = divmod(rest, max(n, 1))
+            return f"{field or 'qualities'}[{j}][{x}][{i}]"
+
+        _check_values(arr, source, where)
+        dense = arr.reshape(k * m, n)
+        return _from_rows(dense, np.arange(0, k * m + 1, m, dtype=np.int64), source,
+                          name=name, meta=meta)
+    if arr.ndim == 2:
+        if offsets is None:
+            offsets = _offsets_of(arr.shape[0], trajectories, source, "the 2-D matrix")
+        return _from_rows(arr, offsets, source, name=name, meta=meta)
+    raise FormatError(field or "shape", list(arr.shape), "must be a (k, m, n) array or a 2-D "
+                      "(rows, n) matrix", source=source)
+
+
+def _npz_offsets(arrays: dict[str, np.ndarray], rows: int, source: str) -> np.ndarray | None:
+    if "offsets" in arrays:
+        off = arrays["offsets"]
+        if off.ndim != 1 or not np.issubdtype(off.dtype, np.integer) or off.size < 2 \
+                or off[0] != 0 or off[-1] != rows or np.any(np.diff(off) < 1):
+            raise FormatError("offsets", off.tolist()[:8], f"must be increasing integers from 0 "
+                              f"to the {rows} rows (k + 1 entries)", source=source)
+        return off.astype(np.int64)
+    if "robot" in arrays:
+        rob = arrays["robot"]
+        if rob.shape != (rows,) or not np.issubdtype(rob.dtype, np.integer):
+            raise FormatError("robot", list(rob.shape), f"must be {rows} integers, one per row",
+                              source=source)
+        if rows and (rob[0] != 0 or np.any(np.diff(rob) < 0) or np.any(np.diff(rob) > 1)):
+            k = int(np.flatnonzero(np.concatenate([[rob[0] != 0], (np.diff(rob) < 0) |
+                                                   (np.diff(rob) > 1)]))[0])
+            raise FormatError(f"robot[{k}]", int(rob[k]), "robot indices must run 0, 1, 2, ... "
+                              "with each robot's rows together", source=source)
+        return np.concatenate([[0], np.flatnonzero(np.diff(rob)) + 1, [rows]]).astype(np.int64)
+    return None
+
+
+def read_matrix(path: str | os.PathLike[str], *, trajectories: Any = None,
+                name: str | None = None) -> Instance:
+    """The instance of a quality matrix file (layouts in the module docstring)."""
+    from mgc.files import read_bytes
+
+    source = os.fsdecode(os.fspath(path))
+    lower = source.lower()
+    if not lower.endswith(MATRIX_SUFFIXES):
+        raise InvalidArgumentError("matrix", source, f"the name must end in one of "
+                                   f"{', '.join(MATRIX_SUFFIXES)} (it chooses the format)")
+    trajectories = parse_trajectories(trajectories)
+    if name is None:
+        name = Path(source).name.split(".")[0]
+    if lower.endswith((".npy", ".npz")):
+        data = read_bytes(path)
+        digest = hashlib.sha256(data).hexdigest()
+        if lower.endswith(".npy"):
+            meta = _matrix_meta(source, digest, "npy")
+            return _array_instance(_load_npy(data, source), source, trajectories, name, meta)
+        arrays = _read_npz(data, source)
+        if "format" in arrays and "shape" in arrays:
+            meta = _matrix_meta(source, digest, "npz-sparse")
+            mat = _sparse_npz(arrays, source)
+            data_ = _real(mat.data, source, "data")
+            offsets = _offsets_of(mat.shape[0], trajectories, source, "the sparse matrix")
+            row = np.repeat(np.arange(mat.shape[0]), np.diff(mat.indptr))
+
+            def where(k: int) -> str:
+                j = int(np.searchsorted(offsets, row[k], side="right") - 1)
+                return (f"row {int(row[k])} (robot {j}, trajectory {int(row[k]) - int(offsets[j])}), "
+                        f"target {int(mat.indices[k])}")
+
+            _check_values(data_, source, where)
+            return Instance.from_csr(mat.indptr.astype(np.int64), mat.indices, data_, offsets,
+                                     mat.shape[1], name=name, meta=meta)
+        meta = _matrix_meta(source, digest, "npz")
+        if "qualities" in arrays:
+            key = "qualities"
+        elif len(arrays) == 1:
+            key = next(iter(arrays))
+        else:
+            raise FormatError("", source, f"arrays {', '.join(sorted(arrays))}: name the "
+                              "qualities 'qualities' (numpy.savez(path, qualities=q))",
+                              source=source)
+        q = arrays[key]
+        offsets = _npz_offsets(arrays, q.shape[0], source) if q.ndim == 2 else None
+        if offsets is not None and trajectories is not None:
+            raise InvalidArgumentError("trajectories", trajectories,
+                                       "the file gives the robots' rows itself", source=source)
+        return _array_instance(q, source, trajectories, name, meta, offsets=offsets, field=key)
+    return _csv_matrix(path, source, trajectories, name)
+
+
+def _csv_matrix(path: str | os.PathLike[str], source: str, trajectories, name: str) -> Instance:
+    table = _read_table(path)
+    header = [h.lower() for h in table.header] if table.header is not None else None
+    if header is not None and {"target", "quality"} <= set(header):
+        return _long_matrix(table, trajectories, name, _matrix_meta(source, table.sha256, "csv-long"))
+    meta = _matrix_meta(source, table.sha256, "csv")
+    label_cols = {h: i for i, h in enumerate(header or []) if h in ("robot", "trajectory")}
+    target_cols = [i for i in range(len(table.rows[0]) if table.rows else len(header or []))
+                   if i not in label_cols.values()]
+    if not table.rows:
+        raise FormatError("", source, "no trajectories: the file has a header and no rows",
+                          source=source)
+    dense = np.column_stack([_numbers(table, c, empty=0.0) for c in target_cols]) \
+        if target_cols else np.zeros((len(table.rows), 0))
+    robot_names = None
+    if "robot" in label_cols:
+        if trajectories is not None:
+            raise InvalidArgumentError("trajectories", trajectories,
+                                       "the file has a robot column, which groups the rows",
+                                       source=source)
+        labels = [row[label_cols["robot"]] for row in table.rows]
+        starts = [0]
+        seen = {labels[0]: 0}
+        for r in range(1, len(labels)):
+            if labels[r] != labels[r - 1]:
+                if labels[r] in seen:
+                    raise FormatError(f"line {table.lines[r]}, column 'robot'", labels[r],
+                                      f"appears again after other robots (first at line "
+                                      f"{table.lines[seen[labels[r]]]}): list each robot's "
+                                      "trajectories together", source=source)
+                seen[labels[r]] = r
+                starts.append(r)
+        offsets = np.array(starts + [len(labels)], dtype=np.int64)
+        robot_names = [labels[s] for s in starts]
+    else:
+        offsets = _offsets_of(len(table.rows), trajectories, source, "the CSV matrix")
+    traj_names = [row[label_cols["trajectory"]] for row in table.rows] \
+        if "trajectory" in label_cols else None
+    target_names = None
+    if table.header is not None:
+        names = [table.header[c] for c in target_cols]
+        if names != [f"t{i}" for i in range(len(names))]:
+            target_names = names
+    return _from_rows(dense, offsets, source, name=name, meta=meta, robot_names=robot_names,
+                      trajectory_names=traj_names, target_names=target_names)
+
+
+_INDEX = re.compile(r"^\d+$")
+
+
+def _long_matrix(table: _Table, trajectories, name: str, meta: dict) -> Instance:
+    source = table.source
+    header = [h.lower() for h in table.header or ()]
+    cols = {h: i for i, h in enumerate(header)}
+    for need in ("robot", "trajectory", "target", "quality"):
+        if need not in cols:
+            raise FormatError("header", ",".join(table.header or ()), "a long (sparse) CSV has the "
+                              "columns robot, trajectory, target, quality", source=source)
+    extra = [h for h in header if h not in ("robot", "trajectory", "target", "quality")]
+    if extra:
+        raise FormatError("header", extra[0], "not a column of a long (sparse) CSV (robot, "
+                          "trajectory, target, quality)", source=source)
+    if trajectories is not None:
+        raise InvalidArgumentError("trajectories", trajectories,
+                                   "the file has a robot column, which groups the rows",
+                                   source=source)
+    if not table.rows:
+        raise FormatError("", source, "no rows: an instance needs at least one robot",
+                          source=source)
+    robots: dict[str, dict[str, list[tuple[str, float, int]]]] = {}
+    targets = [row[cols["target"]] for row in table.rows if row[cols["target"]]]
+    by_index = bool(targets) and all(_INDEX.match(t) for t in targets)
+    target_ids: dict[str, int] = {}
+    for r, row in enumerate(table.rows):
+        line = table.lines[r]
+        robot, traj, target, qtext = (row[cols[c]] for c in ("robot", "trajectory", "target",
+                                                              "quality"))
+        for label, value in (("robot", robot), ("trajectory", traj)):
+            if not value:
+                raise FormatError(f"line {line}, column {label!r}", value, "is empty",
+                                  source=source)
+        covers = robots.setdefault(robot, {}).setdefault(traj, [])
+        if not target and not qtext:
+            continue  # declares a trajectory that covers nothing
+        if not target:
+            raise FormatError(f"line {line}, column 'target'", target, "is empty (a quality "
+                              "needs its target)", source=source)
+        value = _number(qtext)
+        if value is None or not math.isfinite(value) or value < 0:
+            raise FormatError(f"line {line}, column 'quality'", qtext,
+                              "a quality must be a finite number >= 0", source=source)
+        if by_index:
+            idx = int(target)
+        else:
+            idx = target_ids.setdefault(target, len(target_ids))
+        if any(i == idx for _, _, i in covers):
+            raise FormatError(f"line {line}", f"{robot},{traj},{target}", "the same robot, "
+                              "trajectory and target twice", source=source)
+        covers.append((target, value, idx))
+    n = (max(int(t) for t in targets) + 1 if targets else 0) if by_index else len(target_ids)
+    check_fits(n, sum(len(t) for t in robots.values()), len(targets))
+    covers_list = [[{i: q for _, q, i in cov} for cov in trajs.values()] for trajs in robots.values()]
+    return Instance.from_covers(
+        covers_list, n_targets=n, robot_names=list(robots),
+        trajectory_names=[t for trajs in robots.values() for t in trajs],
+        target_names=None if by_index else list(target_ids), name=name, meta=meta)
+
