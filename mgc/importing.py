@@ -73,7 +73,7 @@ from typing import Any
 import numpy as np
 
 from mgc.errors import FormatError, InvalidArgumentError
-from mgc.instance import Instance, check_fits
+from mgc.instance import MAX_TARGETS, Instance, check_fits
 
 __all__ = ["Positions", "read_positions", "positions_instance", "read_matrix",
            "parse_trajectories", "MATRIX_SUFFIXES"]
@@ -193,7 +193,22 @@ class Positions:
 
 def read_positions(path: str | os.PathLike[str], *, role: str = "robots") -> Positions:
     """Read a robots (``role="robots"``) or targets (``role="targets"``) CSV (format in the
-    module docstring)."""
+    module docstring).
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> folder = tempfile.TemporaryDirectory()
+    >>> path = Path(folder.name, "robots.csv")
+    >>> _ = path.write_text("name,x,y,z\\nalpha,0,0,3.5\\nbeta,10,0,2.5\\n")
+    >>> robots = read_positions(path)
+    >>> robots.names, robots.array.tolist()
+    (('alpha', 'beta'), [[0.0, 0.0, 3.5], [10.0, 0.0, 2.5]])
+    >>> _ = path.write_text("x,y\\n1,2\\n3,north\\n")
+    >>> read_positions(path)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    mgc.errors.FormatError: .../robots.csv: line 3, column 'y' = 'north': not a number
+    >>> folder.cleanup()
+    """
     from mgc.validation import check_choice
 
     role = check_choice("role", role, ("robots", "targets"))
@@ -262,7 +277,21 @@ def positions_instance(robots: str | os.PathLike[str] | Positions,
     """The instance of a robots CSV and a targets CSV (paths or :class:`Positions`), with
     the geometric generator's motion and quality ``options`` (``m`` required; see
     :func:`mgc.generators.geometry.from_positions`). The meta records both files' names and
-    SHA-256, so an instance says where it came from."""
+    SHA-256, so an instance says where it came from.
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> folder = tempfile.TemporaryDirectory()
+    >>> robots, targets = Path(folder.name, "robots.csv"), Path(folder.name, "targets.csv")
+    >>> _ = robots.write_text("x,y\\n0,0\\n10,0\\n")
+    >>> _ = targets.write_text("x,y\\n0.5,0\\n9,1\\n30,30\\n")
+    >>> inst = positions_instance(robots, targets, m=5, motion="grid4", quality="binary")
+    >>> inst.name, inst.n_robots, inst.n_candidates, inst.n_targets
+    ('robots-targets', 2, 10, 3)
+    >>> inst.meta["parameters"]["quality"], inst.meta["sources"]["robots"]["file"]
+    ('binary', 'robots.csv')
+    >>> folder.cleanup()
+    """
     from mgc.generators.geometry import from_positions
 
     r = robots if isinstance(robots, Positions) else read_positions(robots, role="robots")
@@ -514,7 +543,25 @@ def _npz_offsets(arrays: dict[str, np.ndarray], rows: int, source: str) -> np.nd
 
 def read_matrix(path: str | os.PathLike[str], *, trajectories: Any = None,
                 name: str | None = None) -> Instance:
-    """The instance of a quality matrix file (layouts in the module docstring)."""
+    """The instance of a quality matrix file (layouts in the module docstring);
+    ``trajectories`` groups the rows of a 2-D matrix (:func:`parse_trajectories`).
+
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> folder = tempfile.TemporaryDirectory()
+    >>> q = np.array([[[1.0, 0.0, 2.0], [0.0, 3.0, 0.0]],    # robot 0: 2 trajectories
+    ...               [[0.5, 0.5, 0.0], [0.0, 0.0, 4.0]]])   # robot 1, over 3 targets
+    >>> np.save(os.path.join(folder.name, "q.npy"), q)
+    >>> inst = read_matrix(os.path.join(folder.name, "q.npy"))
+    >>> inst.name, inst.n_robots, inst.n_candidates, inst.n_targets, inst.nnz
+    ('q', 2, 4, 3, 6)
+    >>> inst.content_hash == Instance.from_dense(q).content_hash
+    True
+    >>> np.save(os.path.join(folder.name, "rows.npy"), q.reshape(4, 3))
+    >>> read_matrix(os.path.join(folder.name, "rows.npy"), trajectories="1,3").trajectory_counts.tolist()
+    [1, 3]
+    >>> folder.cleanup()
+    """
     from mgc.files import read_bytes
 
     source = os.fsdecode(os.fspath(path))
@@ -634,7 +681,7 @@ def _long_matrix(table: _Table, trajectories, name: str, meta: dict) -> Instance
     if not table.rows:
         raise FormatError("", source, "no rows: an instance needs at least one robot",
                           source=source)
-    robots: dict[str, dict[str, list[tuple[str, float, int]]]] = {}
+    robots: dict[str, dict[str, dict[int, float]]] = {}
     targets = [row[cols["target"]] for row in table.rows if row[cols["target"]]]
     by_index = bool(targets) and all(_INDEX.match(t) for t in targets)
     target_ids: dict[str, int] = {}
@@ -646,7 +693,7 @@ def _long_matrix(table: _Table, trajectories, name: str, meta: dict) -> Instance
             if not value:
                 raise FormatError(f"line {line}, column {label!r}", value, "is empty",
                                   source=source)
-        covers = robots.setdefault(robot, {}).setdefault(traj, [])
+        covers = robots.setdefault(robot, {}).setdefault(traj, {})
         if not target and not qtext:
             continue  # declares a trajectory that covers nothing
         if not target:
@@ -658,15 +705,18 @@ def _long_matrix(table: _Table, trajectories, name: str, meta: dict) -> Instance
                               "a quality must be a finite number >= 0", source=source)
         if by_index:
             idx = int(target)
+            if idx >= MAX_TARGETS:
+                raise FormatError(f"line {line}, column 'target'", target, "a target index "
+                                  f"must be below {MAX_TARGETS}", source=source)
         else:
             idx = target_ids.setdefault(target, len(target_ids))
-        if any(i == idx for _, _, i in covers):
+        if idx in covers:
             raise FormatError(f"line {line}", f"{robot},{traj},{target}", "the same robot, "
                               "trajectory and target twice", source=source)
-        covers.append((target, value, idx))
+        covers[idx] = value
     n = (max(int(t) for t in targets) + 1 if targets else 0) if by_index else len(target_ids)
     check_fits(n, sum(len(t) for t in robots.values()), len(targets))
-    covers_list = [[{i: q for _, q, i in cov} for cov in trajs.values()] for trajs in robots.values()]
+    covers_list = [list(trajs.values()) for trajs in robots.values()]
     return Instance.from_covers(
         covers_list, n_targets=n, robot_names=list(robots),
         trajectory_names=[t for trajs in robots.values() for t in trajs],

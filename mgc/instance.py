@@ -276,6 +276,18 @@ class Instance:
         ``offsets`` has one more entry than there are robots; robot j owns candidates
         ``offsets[j]:offsets[j+1]``. Indices within a row need not be sorted (they are sorted
         here) but must be distinct.
+
+        Two robots over three targets: robot 0 has one trajectory covering targets 0 and 2,
+        robot 1 two trajectories, the first covering target 1, the second nothing:
+
+        >>> inst = Instance.from_csr([0, 2, 3, 3], [0, 2, 1], [1.0, 0.5, 2.0], [0, 1, 3], 3)
+        >>> inst.n_robots, inst.n_candidates, inst.nnz
+        (2, 3, 3)
+        >>> inst.qualities.toarray().tolist()
+        [[1.0, 0.0, 0.5], [0.0, 2.0, 0.0], [0.0, 0.0, 0.0]]
+
+        A ``scipy.sparse`` CSR matrix of trajectory rows gives its arrays directly:
+        ``Instance.from_csr(q.indptr, q.indices, q.data, offsets, q.shape[1])``.
         """
         n_targets = _check_count("n_targets", n_targets)
         _check_name("name", name)

@@ -316,3 +316,43 @@ def test_meta_records_the_source(tmp_path, instance):
     src = inst.meta["sources"]["matrix"]
     assert src["file"] == "q.npy" and len(src["sha256"]) == 64
     json.dumps(inst.meta)
+
+
+# ---------------------------------------------------------------------- huge sizes
+def test_an_npy_header_claiming_a_huge_array_is_refused_before_loading(tmp_path):
+    buf = io.BytesIO()
+    np.save(buf, np.zeros((1, 1, 1)))
+    path = tmp_path / "huge.npy"
+    path.write_bytes(buf.getvalue().replace(b"(1, 1, 1)", b"(100000, 100000, 10000)"))
+    with pytest.raises(FormatError, match=r"huge.npy: .*GiB array does not fit in memory"):
+        read_matrix(path)
+
+
+def test_a_huge_target_index_names_its_line(tmp_path):
+    path = tmp_path / "long.csv"
+    path.write_text("robot,trajectory,target,quality\nA,x,0,1\nA,y,999999999999,1\n")
+    with pytest.raises(FormatError, match=r"long.csv: line 3, column 'target' = '999999999999'"):
+        read_matrix(path)
+
+
+def test_positions_whose_footprint_pairs_cannot_fit_are_refused_before_any_pose(monkeypatch):
+    """The pairs are bounded by counting the targets near each robot (a k-d tree, no pairs
+    made); the refusal comes before the (k * m, samples) poses are built."""
+    import mgc.generators.geometry as geometry
+
+    gen = np.random.default_rng(0)
+    robots, targets = gen.random((20, 2)) * 10, gen.random((5000, 2)) * 10
+    monkeypatch.setenv("MGC_MAX_BYTES", str(64 * 2**20))
+    built = []
+    monkeypatch.setattr(geometry, "_assemble", lambda *a, **k: built.append(1))
+    with pytest.raises(mgc.errors.InvalidInstanceError, match="more than the 0.1 GiB allowed"):
+        from_positions(robots, targets, m=2000)
+    assert not built
+    # the same bound guards cover(): a scene whose pairs cannot fit is refused
+    monkeypatch.undo()
+    sc, _, _ = scene_from_positions(robots, targets, m=200)
+    monkeypatch.setenv("MGC_MAX_BYTES", str(64 * 2**20))
+    with pytest.raises(mgc.errors.InvalidInstanceError, match="working memory"):
+        geometry.cover(sc, radius=20.0)
+    # within the budget the bound lets the instance through
+    assert from_positions(robots[:2], targets[:50], m=9).n_candidates == 18

@@ -432,6 +432,7 @@ def scene_from_positions(
     target_speed: float = 0.0,
     velocities: Any = None,
     rng: Any = None,
+    footprint: float | None = None,
 ) -> tuple[Scene, dict[str, Any], int | None]:
     """The :class:`Scene` of given robot and target positions; returns ``(scene,
     normalised_parameters, seed)``.
@@ -442,7 +443,8 @@ def scene_from_positions(
     ``target_speed`` draws random headings as :func:`geometric` does (seeded by ``rng``).
     The motion options are :func:`geometric`'s; with ``motion="graph"`` the grid spans the
     bounding box of the robots and targets. Coordinates are metres in any frame (only
-    distances matter).
+    distances matter). ``footprint``, the largest footprint radius the scene will be covered
+    with, refuses before any pose is made a scene whose footprint pairs could not fit.
     """
     def _array(field: str, value: Any, widths: tuple[int, ...]) -> np.ndarray:
         try:
@@ -482,8 +484,14 @@ def scene_from_positions(
     check_fits(n, k * opts["m"], 0, extra_bytes=48 * k * opts["m"] * opts["samples"]
                + 16 * n * opts["samples"])
     gen, seed = resolve_rng(rng)
+    reach = (opts["horizon"] + 1) * opts["step"]  # a path of horizon edges from a snapped start
     if opts["motion"] != "graph":
-        motion_primitives(opts["motion"], opts["m"] // len(opts["levels"]), opts["step"])
+        disp, _ = motion_primitives(opts["motion"], opts["m"] // len(opts["levels"]), opts["step"])
+        reach = float(np.hypot(*disp.T).max())
+    if footprint is not None:
+        drift = opts["target_speed"] if vel is None else float(np.hypot(*vel.T).max(initial=0.0))
+        _refuse_too_many_pairs(r[:, :2], np.full(k, opts["m"]), opts["samples"], t,
+                               np.full(k, footprint + reach + drift))
     if vel is None:
         vel = _headings(gen, n, opts["target_speed"])
     xy = np.vstack([r[:, :2], t])
@@ -503,6 +511,45 @@ def _heading(polyline: np.ndarray) -> float:
 
 
 # ---------------------------------------------------------------------- coverage
+def _refuse_too_many_pairs(starts: np.ndarray, candidates: np.ndarray, samples: int,
+                           targets: np.ndarray, reach: Any) -> None:
+    """Refuse footprint pairs that could not fit in memory, before they are made.
+
+    Robot j (start ``starts[j]``, ``candidates[j]`` candidates of ``samples`` pose samples)
+    covers at most the targets within ``reach[j]`` of its start: the footprint radius plus the
+    farthest its samples go plus the farthest a target moves. Those are counted with a k-d
+    tree (no pairs made), which bounds the pairs from above; it guards given positions
+    (:func:`from_positions`), whose density no formula knows.
+    """
+    from scipy.spatial import cKDTree
+
+    n = targets.shape[0]
+    if not n or not starts.shape[0]:
+        return
+    near = cKDTree(targets).query_ball_point(starts, reach, return_length=True)
+    pairs = int(np.sum(np.asarray(near, dtype=np.int64) * candidates)) * samples
+    c = int(np.sum(candidates))
+    check_fits(n, c, min(pairs // samples, c * n), extra_bytes=24 * pairs)
+
+
+def _footprint_reach(sc: Scene, radius: float | None, fov: float | None) -> np.ndarray:
+    """Per robot: the footprint radius plus its farthest pose sample plus the targets' drift
+    (see :func:`_refuse_too_many_pairs`)."""
+    c, T = sc.poses.shape[:2]
+    counts = np.diff(sc.offsets)
+    robot_of = np.repeat(np.arange(counts.size), counts)
+    far = np.zeros(c)
+    for t in range(T):  # one sample time at a time: no (c, T) temporaries
+        np.maximum(far, np.hypot(*(sc.poses[:, t, :2] - sc.robots[robot_of, :2]).T), out=far)
+    reach = np.zeros(counts.size)
+    np.maximum.at(reach, robot_of, far)
+    drift = max((float(np.hypot(*(sc.targets[t] - sc.targets[0]).T).max(initial=0.0))
+                 for t in range(1, T)), default=0.0)
+    z_max = float(sc.poses[:, :, 2].max()) if c else 0.0
+    r_max = z_max * math.tan(math.radians(fov) / 2) if fov is not None else float(radius or 0.0)
+    return reach + drift + r_max
+
+
 def _footprint_pairs(sc: Scene, radius: float | None, fov: float | None):
     """(candidate, target, sample, ground distance, altitude) of every sample-target pair with
     the target inside the footprint."""
@@ -599,6 +646,9 @@ def cover(
     if quality == "inverse-min-distance" and c == 0 and n_cand and float(sc.poses[:, :, 2].min()) == 0:
         raise InvalidArgumentError(
             "c", c, "quality 1/(d + c) is unbounded at d = 0: use c > 0 or an altitude > 0")
+    if n and n_cand:
+        _refuse_too_many_pairs(sc.robots[:, :2], np.diff(sc.offsets), sc.poses.shape[1],
+                               sc.targets[0], _footprint_reach(sc, radius, fov))
     cand, tgt, samp, h, rad = _footprint_pairs(sc, radius, fov)
     if sensing_kind is not None:
         cand, tgt, q = _sensing_qualities(sc, sensing_kind, cand, tgt)
@@ -685,6 +735,22 @@ def _refuse_oversized(k: Any, m: Any, n: Any, side: Any, area_per_robot: Any, sa
     pairs = int(k * m * samples * per_sample)
     check_fits(int(n), int(k * m), pairs // int(samples),
                extra_bytes=24 * pairs + 48 * int(k * m * samples) + 16 * int(n * samples))
+
+
+def _coverage_record(radius: Any, fov: Any, quality: Any, c: Any, decimals: Any) -> dict[str, Any]:
+    """The coverage parameters as the meta records them (:func:`cover` validates them):
+    the default radius filled in, numbers as floats, a former quality name replaced."""
+    params = {"radius": radius, "fov": fov,
+              "quality": QUALITY_ALIASES.get(quality, quality) if isinstance(quality, str)
+              else quality, "c": c, "decimals": decimals}
+    if radius is None and fov is None:
+        params["radius"] = 2.0
+    for key in ("radius", "fov", "c"):
+        if isinstance(params[key], (int, float)) and not isinstance(params[key], bool):
+            params[key] = float(params[key])
+    if decimals is not None:
+        params["decimals"] = check_int("decimals", decimals, minimum=0, maximum=15)
+    return params
 
 
 def geometric(
@@ -775,19 +841,28 @@ def geometric(
     if name is None:
         name = f"geometric-k{params['k']}-m{params['m']}-n{params['n']}" + (
             f"-s{seed}" if seed is not None else "")
-    params = {**params, "radius": radius, "fov": fov,
-              "quality": QUALITY_ALIASES.get(quality, quality) if isinstance(quality, str)
-              else quality, "c": c, "decimals": decimals}
-    # cover() validates the coverage parameters; record the normalised values.
-    if radius is None and fov is None:
-        params["radius"] = 2.0
-    for key in ("radius", "fov", "c"):
-        if isinstance(params[key], (int, float)) and not isinstance(params[key], bool):
-            params[key] = float(params[key])
-    if decimals is not None:
-        params["decimals"] = check_int("decimals", decimals, minimum=0, maximum=15)
+    params = {**params, **_coverage_record(radius, fov, quality, c, decimals)}
     return cover(sc, radius=radius, fov=fov, quality=quality, c=c, decimals=decimals, name=name,
                  meta=generator_meta(NAME, VERSION, params, seed))
+
+
+def _largest_footprint(robots: Any, cov: dict[str, Any], motion: dict[str, Any]) -> float | None:
+    """The largest footprint radius of :func:`from_positions`' coverage options (None when
+    they are not plain numbers: :func:`cover` reports them)."""
+    radius, fov = cov["radius"], cov["fov"]
+    if fov is None:
+        return radius if isinstance(radius, float) and math.isfinite(radius) else None
+    if not isinstance(fov, float) or not 0 < fov < 180:
+        return None
+    heights = [motion.get("altitude", 3.5), *(motion.get("altitudes") or ())]
+    try:
+        arr = np.asarray(robots, dtype=np.float64)
+        if arr.ndim == 2 and arr.shape[1] == 3 and arr.size:
+            heights.append(float(arr[:, 2].max()))
+        z = max(float(h) for h in heights)
+    except (TypeError, ValueError):
+        return None
+    return z * math.tan(math.radians(fov) / 2) if math.isfinite(z) else None
 
 
 #: The version of the ``positions`` recipe recorded in the meta of :func:`from_positions`.
@@ -833,18 +908,11 @@ def from_positions(
     coverage = ("radius", "fov", "quality", "c", "decimals")
     motion = {k: v for k, v in options.items() if k not in coverage}
     cov = {k: v for k, v in options.items() if k in coverage}
-    sc, params, seed = scene_from_positions(robots, targets, velocities=velocities, rng=rng,
-                                            **motion)
     defaults = {p.name: p.default for p in get_kind(NAME).params if p.name in coverage}
-    cov_params = {**defaults, **cov}
-    if cov_params["radius"] is None and cov_params["fov"] is None:
-        cov_params["radius"] = 2.0
-    if isinstance(cov_params["quality"], str):
-        cov_params["quality"] = QUALITY_ALIASES.get(cov_params["quality"], cov_params["quality"])
-    for key in ("radius", "fov", "c"):
-        v = cov_params[key]
-        if isinstance(v, (int, float)) and not isinstance(v, bool):
-            cov_params[key] = float(v)
+    cov_params = _coverage_record(**{**defaults, **cov})
+    sc, params, seed = scene_from_positions(robots, targets, velocities=velocities, rng=rng,
+                                            footprint=_largest_footprint(robots, cov_params,
+                                                                         motion), **motion)
     record = generator_meta("positions", POSITIONS_VERSION, {**params, **cov_params}, seed,
                             **(meta or {}))
     return cover(sc, name=name, meta=record, robot_names=robot_names, target_names=target_names,
