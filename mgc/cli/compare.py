@@ -1,4 +1,9 @@
-"""``mgc compare FILES... --methods greedy,lazy-greedy,ilp,lp [--json | --csv]``.
+"""``mgc compare FILES|DIRS... --methods greedy,lazy-greedy,ilp,lp [--json | --csv] [--plot FILE]``.
+
+A directory stands for the instance files under it (``mgc compare instances/geometric/``).
+The table has one row per file and method, then one line per method: mean, median and worst
+ratio to the best known value, and mean time. ``--plot FILE`` draws ratio and time per method
+(format from the extension; ``--dpi`` for raster formats).
 
 Exit status: 0 when every job ended ok; 1 when a job failed (an error row, or a job the
 cluster failed under, retried and reported: the table lists them) or the Dask scheduler was
@@ -15,7 +20,9 @@ HELP = "run several methods on instance files; objective, bound, ratio to the be
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("files", nargs="+", metavar="FILE", help="mgc-instance files")
+    parser.add_argument("files", nargs="+", metavar="FILE",
+                        help="mgc-instance files, or directories: the *.json and *.json.gz "
+                             "instance files under them, in path order")
     parser.add_argument("--methods", "-m", default="greedy,lazy-greedy,ilp,lp",
                         help="comma-separated method names (default greedy,lazy-greedy,ilp,lp)")
     parser.add_argument("--time-limit", type=float, default=None, metavar="S",
@@ -39,6 +46,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     out.add_argument("--csv", action="store_true", help="print CSV")
     parser.add_argument("--table", metavar="PATH", help="also write the rows to PATH (.csv, or "
                         ".parquet when pyarrow is installed)")
+    parser.add_argument("--plot", metavar="FILE", default=None,
+                        help="draw ratio and time per method (.png, .pdf, .svg, .eps, .ps)")
+    parser.add_argument("--dpi", type=float, default=None,
+                        help="resolution of a raster --plot (default: the house style's 200)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -65,6 +76,12 @@ def _num(v, fmt: str = ".6g") -> str:
     return "-" if v is None else format(v, fmt)
 
 
+def _print_table(table: list[tuple]) -> None:
+    widths = [max(len(str(row[i])) for row in table) for i in range(len(table[0]))]
+    for row in table:
+        print("  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip())
+
+
 def run(args: argparse.Namespace) -> int:
     import json
     import sys
@@ -73,8 +90,17 @@ def run(args: argparse.Namespace) -> int:
     from mgc.studies.comparison import DEFAULT_STORE, compare
     from mgc.studies.store import Store, table_text, write_table
 
+    from mgc.errors import InvalidArgumentError
+
     if args.table is not None:
         check_output_path(args.table)
+    if args.plot is not None:  # before the work: a bad extension or folder is refused at once
+        from mgc.plotting import check_path
+
+        check_output_path(args.plot)
+        check_path(args.plot, dpi=args.dpi)
+    elif args.dpi is not None:
+        raise InvalidArgumentError("--dpi", args.dpi, "applies only with --plot")
     store_path = DEFAULT_STORE if args.store is None else args.store
     store = Store(":memory:" if store_path == "none" else store_path)
     try:
@@ -87,27 +113,45 @@ def run(args: argparse.Namespace) -> int:
         store.close()
     if args.table:
         write_table(report.rows, args.table)
+    if args.plot:
+        from mgc.studies.comparison import plot
+
+        plot(report.rows, args.plot, dpi=args.dpi)
     for problem in report.rechecked + report.inconsistencies:
         print(f"mgc compare: warning: {problem}", file=sys.stderr)
+    for skipped in report.skipped:
+        print(f"mgc compare: skipped {skipped}: not an mgc-instance file", file=sys.stderr)
+    summary = report.summary
     if args.json:
-        print(json.dumps({"rows": report.rows, "computed": report.computed,
+        print(json.dumps({"rows": report.rows, "summary": summary, "computed": report.computed,
                           "from_store": report.from_store, "errors": report.errors,
                           "failed": report.failed, "seconds": report.seconds,
                           "inconsistencies": report.inconsistencies,
-                          "rechecked": report.rechecked}, allow_nan=False))
+                          "rechecked": report.rechecked, "skipped": report.skipped,
+                          "plot": args.plot}, allow_nan=False))
     elif args.csv:
         sys.stdout.write(table_text(report.rows))
     else:
-        head = ("instance", "method", "status", "objective", "bound", "ratio", "bound/best", "seconds")
+        head = ("file", "instance", "method", "status", "objective", "bound", "ratio",
+                "bound/best", "seconds")
         table = [head]
         for r in report.rows:
-            table.append((r["instance"], r["method"] or "", r["status"], _num(r["objective"], ".10g"),
-                          _num(r["bound"], ".10g"), _num(r["ratio"], ".4f"),
-                          _num(r["bound_ratio"], ".4f"),
+            table.append((r["file"], r["instance"], r["method"] or "", r["status"],
+                          _num(r["objective"], ".10g"), _num(r["bound"], ".10g"),
+                          _num(r["ratio"], ".4f"), _num(r["bound_ratio"], ".4f"),
                           _num(r["seconds"], ".3g") + (" (stored)" if r["cached"] else "")))
-        widths = [max(len(str(row[i])) for row in table) for i in range(len(head))]
-        for row in table:
-            print("  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip())
+        _print_table(table)
+        print()
+        table = [("method", "jobs", "errors", "mean ratio", "median ratio", "worst ratio",
+                  "at best", "mean seconds", "worst file")]
+        for m in summary:
+            table.append((m["method"], m["jobs"], m["errors"], _num(m["mean_ratio"], ".4f"),
+                          _num(m["median_ratio"], ".4f"), _num(m["worst_ratio"], ".4f"),
+                          f"{m['at_best']}/{m['rated']}", _num(m["mean_seconds"], ".3g"),
+                          m["worst_file"] or "-"))
+        _print_table(table)
+        if args.plot:
+            print(f"wrote {args.plot}")
         for r in report.rows:
             if r["error"]:
                 print(f"error: {r['instance']} {r['method']}: {r['error']}")

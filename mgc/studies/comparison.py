@@ -25,6 +25,11 @@ without ``"content_hash"`` is ignored.
 (>= 1 for a valid bound); both are None when undefined (best 0 counts a 0 as ratio 1). A row
 whose objective exceeds a proven optimum, or a bound below the best objective found, is listed
 in :attr:`CompareReport.inconsistencies`: one of the methods is wrong.
+
+Each row names its ``file`` (instance names need not be unique: five library files are
+called ``geometric-k20-m9-n200-s1``). A directory among the files stands for the instance
+files under it (:func:`instance_files`). :func:`summarise` gives one line per method (mean,
+median and worst ratio to the best known, mean time) and :func:`plot` draws them.
 """
 
 from __future__ import annotations
@@ -40,7 +45,7 @@ from mgc.errors import FormatError, InvalidArgumentError
 from mgc.library import find_library
 
 __all__ = ["compare", "CompareReport", "load_solutions", "Solutions", "DEFAULT_STORE",
-           "CONSISTENCY_RTOL"]
+           "CONSISTENCY_RTOL", "INSTANCE_SUFFIXES", "instance_files", "summarise", "plot"]
 
 #: Where ``mgc compare`` keeps its store unless told otherwise.
 DEFAULT_STORE = os.path.join(".mgc", "studies.sqlite")
@@ -123,9 +128,56 @@ def _default_solutions() -> Solutions | None:
     return load_solutions(folder / "solutions.json") if folder is not None else None
 
 
+#: The file names a directory given to :func:`compare` expands to.
+INSTANCE_SUFFIXES = (".json", ".json.gz")
+
+
+def instance_files(paths: Sequence[str | os.PathLike[str]]) -> list[tuple[Path, bool]]:
+    """The files ``paths`` name, as ``(path, from_directory)``: a file as it is given, a
+    directory as the regular files under it (recursively, symbolic links to folders not
+    followed) whose names end in :data:`INSTANCE_SUFFIXES`, in the order of their paths
+    relative to it (deterministic, whatever the file system's order). A file is listed once
+    however often it is named. A directory without such files is an
+    :class:`~mgc.errors.InvalidArgumentError`. :func:`compare` skips a listed file of a
+    directory that is another mgc document (``solutions.json``, a result): its ``format``
+    tells.
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> folder = tempfile.TemporaryDirectory()
+    >>> for name in ("b.json", "sub/a.json.gz", "notes.txt"):
+    ...     (Path(folder.name) / name).parent.mkdir(exist_ok=True)
+    ...     _ = (Path(folder.name) / name).write_text("{}")
+    >>> [(p.relative_to(folder.name).as_posix(), d) for p, d in instance_files([folder.name])]
+    [('b.json', True), ('sub/a.json.gz', True)]
+    >>> folder.cleanup()
+    """
+    out: dict[str, tuple[Path, bool]] = {}
+    for given in paths:
+        path = Path(given)
+        if not path.is_dir():
+            out.setdefault(os.path.abspath(path), (path, False))
+            continue
+        found = []
+        for root, dirs, names in os.walk(path, onerror=None):
+            dirs.sort()
+            for name in names:
+                full = Path(root) / name
+                if name.lower().endswith(INSTANCE_SUFFIXES) and full.is_file():
+                    found.append(full)
+        if not found:
+            raise InvalidArgumentError("", str(path), "a directory without instance files "
+                                       f"({', '.join('*' + s for s in INSTANCE_SUFFIXES)})",
+                                       source=str(path))
+        for full in sorted(found, key=lambda f: f.relative_to(path).as_posix()):
+            out.setdefault(os.path.abspath(full), (full, True))
+    return list(out.values())
+
+
 @dataclass
 class CompareReport:
-    """Rows (one per instance x method, in input order) and what the run did."""
+    """Rows (one per instance x method, in input order), what the run did, and the files of
+    the directories given that were skipped (other mgc documents)."""
 
     rows: list[dict[str, Any]]
     computed: int
@@ -135,6 +187,12 @@ class CompareReport:
     inconsistencies: list[str]
     failed: int = 0
     rechecked: list[str] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
+
+    @property
+    def summary(self) -> list[dict[str, Any]]:
+        """One line per method: :func:`summarise` of the rows."""
+        return summarise(self.rows)
 
 
 def _parse_methods(methods: Sequence[str] | str) -> list[str]:
@@ -173,9 +231,11 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
             retry_errors: bool = False, progress: Any = None) -> CompareReport:
     """Solve every file with every method and compare (see the module docstring).
 
+    ``files`` are instance files or directories of them (:func:`instance_files`).
     ``store`` is a :class:`~mgc.studies.Store`; ``options`` maps a method name to its solve
     options; the other arguments go to :func:`mgc.studies.run_jobs`.
     """
+    from mgc.errors import FormatError
     import mgc
     from mgc.solvers import method_info
     from mgc.studies.jobs import Job
@@ -188,18 +248,28 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
     sols = load_solutions(solutions) if solutions is not None else _default_solutions()
     instances = []
     jobs = []
+    skipped: list[str] = []
     # A method's version is part of the job's key (and the code fingerprint of its module,
     # Job.code): a method whose answers change gets new keys; its stored results are computed
     # again.
     versions = {m: f"{mgc.__version__}+{m}.{method_info(m).version}" for m in methods}
-    for f in files:
-        path = Path(f)
-        inst = mgc.load(path)
+    for path, from_directory in instance_files(files):
+        try:
+            inst = mgc.load(path)
+        except FormatError as exc:
+            if from_directory and exc.field == "format":  # another mgc document
+                skipped.append(str(path))
+                continue
+            raise
         instances.append((path, inst))
         for m in methods:
             jobs.append(Job("solve", inst, {"method": m, **dict(options.get(m, {}))},
                             time_limit=time_limit, version=versions[m],
                             labels={"file": str(path), "instance": inst.name}))
+    if not instances:
+        raise InvalidArgumentError("", skipped, "no instance files: every file under the "
+                                   "directories is another mgc document (skipped: "
+                                   f"{', '.join(skipped)})", source=", ".join(map(str, files)))
     report = run_jobs(jobs, store=store, workers=workers, scheduler=scheduler,
                       scheduler_file=scheduler_file, retry_errors=retry_errors, progress=progress)
     rows: list[dict[str, Any]] = []
@@ -242,7 +312,7 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
             })
     return CompareReport(rows=rows, computed=report.computed, from_store=report.from_store,
                          errors=report.errors, seconds=report.seconds, inconsistencies=problems,
-                         failed=report.failed, rechecked=report.problems)
+                         failed=report.failed, rechecked=report.problems, skipped=skipped)
 
 
 def _ratio(value: float | None, best: float | None) -> float | None:
@@ -251,3 +321,104 @@ def _ratio(value: float | None, best: float | None) -> float | None:
     if best == 0:
         return 1.0 if value == 0 else None
     return value / best
+
+
+def summarise(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """One line per method (in the rows' order): ``jobs``, ``errors``, ``rated`` (rows with a
+    ratio), ``mean_ratio``, ``median_ratio`` and ``worst_ratio`` (the smallest) of
+    objective / best known, ``at_best`` (rows within :data:`CONSISTENCY_RTOL` of the best
+    known), ``worst_file`` (the file of the worst ratio, None when every row is at the
+    best), and ``mean_seconds`` and
+    ``max_seconds`` over the rows that ended without error (a stored row keeps the time of
+    the run that computed it). A statistic without data is None.
+
+    >>> rows = [{"method": "greedy", "status": "approximate", "ratio": 0.5, "seconds": 0.25,
+    ...          "file": "a.json"},
+    ...         {"method": "greedy", "status": "approximate", "ratio": 1.0, "seconds": 0.75,
+    ...          "file": "b.json"},
+    ...         {"method": "lp", "status": "optimal", "ratio": None, "seconds": 1.0,
+    ...          "file": "a.json"}]
+    >>> [(s["method"], s["mean_ratio"], s["worst_ratio"], s["worst_file"], s["mean_seconds"])
+    ...  for s in summarise(rows)]
+    [('greedy', 0.75, 0.5, 'a.json', 0.5), ('lp', None, None, None, 1.0)]
+    """
+    import statistics
+
+    by_method: dict[str, list[Mapping[str, Any]]] = {}
+    for r in rows:
+        by_method.setdefault(str(r["method"]), []).append(r)
+    out = []
+    for method, rs in by_method.items():
+        rated = [r for r in rs if r.get("ratio") is not None]
+        ratios = [float(r["ratio"]) for r in rated]
+        secs = [float(r["seconds"]) for r in rs
+                if r.get("status") != "error" and r.get("seconds") is not None]
+        worst = min(rated, key=lambda r: r["ratio"]) if rated else None
+        out.append({
+            "method": method, "jobs": len(rs),
+            "errors": sum(1 for r in rs if r.get("status") == "error"),
+            "rated": len(ratios),
+            "mean_ratio": statistics.fmean(ratios) if ratios else None,
+            "median_ratio": statistics.median(ratios) if ratios else None,
+            "worst_ratio": min(ratios) if ratios else None,
+            "at_best": sum(1 for v in ratios if v >= 1 - CONSISTENCY_RTOL),
+            "worst_file": worst.get("file") if worst is not None and
+            worst["ratio"] < 1 - CONSISTENCY_RTOL else None,
+            "mean_seconds": statistics.fmean(secs) if secs else None,
+            "max_seconds": max(secs) if secs else None,
+        })
+    return out
+
+
+def plot(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike[str], *,
+         dpi: float | None = None, title: str | None = None) -> Path:
+    """Draw the comparison to ``path`` (format from the extension, :mod:`mgc.plotting`):
+    per method, the ratio objective / best known of every instance (left) and the solve time
+    (right, log scale), each as a box (quartiles, whiskers to the extremes) over the
+    instances with the mean marked. Methods without a ratio (``lp`` finds a bound, not an
+    assignment) have an empty ratio column; errors are left out and counted under the name.
+    Returns the path.
+    """
+    import numpy as np
+
+    from mgc import plotting
+
+    plotting.check_path(path, dpi=dpi)
+    summary = summarise(rows)
+    methods = [s["method"] for s in summary]
+    files = {r.get("file") for r in rows}
+    labels = [m if not s["errors"] else f"{m}\n({s['errors']} errors)"
+              for m, s in zip(methods, summary)]
+    with plotting.figure(width="page", ncols=2, aspect=0.62, title=title or (
+            f"{len(methods)} methods on {len(files)} instance{'s' * (len(files) != 1)}"),
+            caption="Boxes: quartiles over the instances, whiskers: extremes, "
+                    "diamond: mean. Ratio = objective / best known value of the instance "
+                    "(1: the best any method or the solutions file knows).") as (fig, axes):
+        for ax, key, ylabel in ((axes[0], "ratio", "objective / best known"),
+                                (axes[1], "seconds", "solve time (s)")):
+            for i, method in enumerate(methods):
+                values = np.array([float(r[key]) for r in rows if r["method"] == method
+                                   and r.get(key) is not None and r.get("status") != "error"])
+                if key == "seconds":
+                    values = np.maximum(values, 1e-6)  # a log axis shows no 0
+                if not values.size:
+                    ax.text(i, 0.5, "no objective" if key == "ratio" else "no time",
+                            transform=ax.get_xaxis_transform(), ha="center", va="center",
+                            rotation=90, fontsize=7, color="0.4")
+                    continue
+                box = ax.boxplot(values, positions=[i], widths=0.55, whis=(0, 100),
+                                 patch_artist=True, manage_ticks=False)
+                for patch in box["boxes"]:
+                    patch.set(facecolor=plotting.color(i), alpha=0.35,
+                              edgecolor=plotting.color(i))
+                for part in ("medians", "whiskers", "caps"):
+                    for line in box[part]:
+                        line.set(color=plotting.color(i))
+                ax.plot([i], [values.mean()], marker="D", color=plotting.color(i),
+                        markeredgecolor="black", markersize=4, linestyle="none")
+            ax.set_xticks(range(len(methods)), labels, rotation=30 if len(methods) > 4 else 0)
+            ax.set_xlim(-0.6, len(methods) - 0.4)
+            plotting.axis_labels(ax, "method", ylabel)
+        if any(r.get("seconds") is not None for r in rows):
+            axes[1].set_yscale("log")
+    return plotting.save(fig, path, dpi=dpi)

@@ -72,6 +72,7 @@ _LIBRARY_DEFAULTS = {
     ("sensing-map", "dpi"): "mgc.plotting:DEFAULT_DPI",
     ("theorem1", "dpi"): "mgc.plotting:DEFAULT_DPI",
     ("simulate", "dpi"): "mgc.plotting:DEFAULT_DPI",
+    ("compare", "dpi"): "mgc.plotting:DEFAULT_DPI",
 }
 
 

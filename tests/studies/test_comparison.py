@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import os
 import io
 import json
 
@@ -164,3 +165,122 @@ def test_a_methods_version_is_part_of_the_stored_key(tmp_path, monkeypatch):
         mgc.register_method("second", second, version="2", replace=True)
         again = compare([path], "second", store=store, workers=0)
         assert again.computed == 1 and again.rows[0]["objective"] == 2.0
+
+
+# ---------------------------------------------------------------------- issue 10 item 3
+def test_a_directory_expands_to_its_instance_files_in_path_order(tmp_path, small_instances):
+    """Files of the same instance name stay apart (a file column); other mgc documents in the
+    folder are skipped, not fatal; the order is the paths', not the file system's."""
+    from mgc.studies.comparison import instance_files
+
+    folder = tmp_path / "lib"
+    (folder / "sub").mkdir(parents=True)
+    names = ["z.json", "a.json.gz", "sub/m.json"]
+    for inst, name in zip(small_instances, names):
+        mgc.save(mgc.Instance.from_csr(inst.indptr, inst.indices, inst.data, inst.offsets,
+                                       inst.n_targets, name="same-name"), folder / name)
+    (folder / "solutions.json").write_text(json.dumps({"format": "mgc-solutions", "version": 1,
+                                                       "instances": []}))
+    (folder / "notes.txt").write_text("not an instance")
+    os.mkfifo(folder / "pipe.json")  # not a regular file: never opened
+    listed = [p.relative_to(folder).as_posix() for p, _ in instance_files([folder])]
+    assert listed == ["a.json.gz", "solutions.json", "sub/m.json", "z.json"]
+    # a file named again, or inside a directory also given, is listed once
+    assert len(instance_files([folder / "z.json", folder, folder / "z.json"])) == 4
+    with Store(":memory:") as store:
+        report = compare([folder], "greedy", store=store, workers=0)
+    assert [r["file"] for r in report.rows] == [str(folder / n) for n in
+                                                ("a.json.gz", "sub/m.json", "z.json")]
+    assert {r["instance"] for r in report.rows} == {"same-name"}
+    assert report.skipped == [str(folder / "solutions.json")]
+
+
+def test_a_directory_without_instances_is_a_clear_error(tmp_path, capsys):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    (empty / "readme.txt").write_text("x")
+    assert main(["compare", str(empty), "--store", "none", "-j", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "empty" in err and "directory without instance files" in err and err.count("\n") == 1
+    only = tmp_path / "only"
+    only.mkdir()
+    (only / "solutions.json").write_text('{"format": "mgc-solutions", "version": 1}')
+    assert main(["compare", str(only), "--store", "none", "-j", "0"]) == 2
+    assert "no instance files: every file" in capsys.readouterr().err
+    # a non-instance file named explicitly is an error, not skipped
+    assert main(["compare", str(only / "solutions.json"), "--store", "none", "-j", "0"]) == 2
+    assert "expected 'mgc-instance'" in capsys.readouterr().err
+
+
+def test_summary_per_method(tmp_path):
+    inst, path = _trap(tmp_path)
+    other = tmp_path / "other.json"
+    mgc.save(mgc.Instance.from_covers([[{0: 1.0}], [{1: 3.0}]], n_targets=2, name="trap"), other)
+    with Store(":memory:") as store:
+        report = compare([path, other], "greedy,ilp,lp", store=store, workers=0)
+    summary = {s["method"]: s for s in report.summary}
+    g = summary["greedy"]
+    # greedy: 1/2 on the trap, 4/4 on the other
+    assert (g["jobs"], g["rated"], g["at_best"], g["errors"]) == (2, 2, 1, 0)
+    assert g["mean_ratio"] == 0.75 and g["median_ratio"] == 0.75 and g["worst_ratio"] == 0.5
+    assert g["worst_file"] == str(path)
+    assert g["mean_seconds"] == pytest.approx(sum(r["seconds"] for r in report.rows
+                                                  if r["method"] == "greedy") / 2)
+    assert summary["ilp"]["worst_ratio"] == 1.0 and summary["ilp"]["worst_file"] is None
+    assert summary["lp"]["rated"] == 0 and summary["lp"]["mean_ratio"] is None
+    assert summary["lp"]["mean_seconds"] is not None
+
+
+def test_cli_summary_file_column_json_and_plot(tmp_path, instance_files, capsys):
+    pdf = tmp_path / "cmp.pdf"
+    argv = ["compare", str(instance_files[0].parent), "--methods", "greedy,ilp", "--store",
+            "none", "-j", "0", "--no-progress", "--plot", str(pdf)]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    lines = out.splitlines()
+    assert lines[0].split()[:3] == ["file", "instance", "method"]
+    assert all(str(p) in out for p in instance_files)
+    head = next(i for i, ln in enumerate(lines) if ln.startswith("method"))
+    assert lines[head].split()[:4] == ["method", "jobs", "errors", "mean"]
+    assert lines[head + 1].split()[:3] == ["greedy", "4", "0"]
+    assert pdf.read_bytes().startswith(b"%PDF")
+    svg = tmp_path / "cmp.svg"
+    assert main(argv[:-1] + [str(svg), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [s["method"] for s in doc["summary"]] == ["greedy", "ilp"]
+    assert doc["summary"][1]["mean_ratio"] == 1.0 and doc["plot"] == str(svg)
+    assert svg.read_text().lstrip().startswith("<?xml")
+    png = tmp_path / "cmp.png"
+    assert main(argv[:-1] + [str(png), "--dpi", "50"]) == 0
+    capsys.readouterr()
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--plot", "{d}/cmp.bmp"], "the extension must be one of"),
+    (["--plot", "{d}/no/such/cmp.png"], "does not exist"),
+    (["--plot", "{d}/cmp.png", "--dpi", "0"], "dpi"),
+    (["--dpi", "100"], "applies only with --plot"),
+])
+def test_cli_bad_plot_arguments_exit_2_before_any_solve(tmp_path, instance_files, args, message,
+                                                        capsys, monkeypatch):
+    import mgc.studies.comparison as comparison
+
+    monkeypatch.setattr(comparison, "compare", lambda *a, **k: pytest.fail("solved"))
+    argv = ["compare", str(instance_files[0]), "--store", "none", "-j", "0",
+            *[a.format(d=tmp_path) for a in args]]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_plot_draws_methods_without_objectives_and_errors(tmp_path):
+    from mgc.studies.comparison import plot
+
+    rows = [{"method": "greedy", "status": "approximate", "ratio": 0.8, "seconds": 0.0,
+             "file": "a"},
+            {"method": "lp", "status": "relaxation", "ratio": None, "seconds": 0.1, "file": "a"},
+            {"method": "ilp", "status": "error", "ratio": None, "seconds": None, "file": "a"}]
+    out = plot(rows, tmp_path / "p.svg", title="three methods")
+    text = out.read_text()
+    assert "three methods" in text and "no objective" in text and "1 errors" in text
