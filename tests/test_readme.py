@@ -12,7 +12,7 @@ README = (ROOT / "README.md").read_text()
 
 
 def _block_after(marker: str) -> str:
-    match = re.search(re.escape(marker) + r"\s*```\n(.*?)\n```", README, re.S)
+    match = re.search(re.escape(marker) + r"\s*```[\w-]*\n(.*?)\n```", README, re.S)
     assert match, f"no code block after {marker}"
     return match.group(1).strip()
 
@@ -57,3 +57,28 @@ def test_methods_table_is_generated_from_the_registry():
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     assert module.update_methods(README) == README
+
+
+def test_own_data_examples_run(tmp_path):
+    """The "Your own data" section: its shell commands, then its Python (in the same folder,
+    reading the files the commands wrote), and the objective its comment states."""
+    import os
+
+    shell = _block_after("<!-- readme:own-data-shell -->")
+    env = {**os.environ, "PATH": os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"]}
+    p = subprocess.run(["bash", "-euo", "pipefail", "-c", shell], cwd=tmp_path, env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "wrote mine.json: robots-targets, 2 robots, 18 trajectories, 3 targets" in p.stdout
+    assert "wrote q.json: q, 3 robots, 12 trajectories, 20 targets" in p.stdout
+    python = _block_after("<!-- readme:own-data-python -->")
+    stated = float(re.search(r"objective\)\s+# ([\d.]+)", python).group(1))
+    code = python.replace("print(", "printed.append(")
+    namespace: dict = {"printed": []}
+    cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        exec(compile(code, "README.md", "exec"), namespace)
+    finally:
+        os.chdir(cwd)
+    assert namespace["printed"] == [stated]
