@@ -63,6 +63,7 @@ _LIBRARY_DEFAULTS = {
     ("sweep", "store"): "mgc.studies.comparison:DEFAULT_STORE",
     ("verify", "enumerate"): "mgc.verify:DEFAULT_ENUMERATE_LIMIT",
     ("verify", "tolerance"): "mgc.verify:DEFAULT_TOLERANCE",
+    ("verify", "resolve_time_limit"): "mgc.verify:DEFAULT_RESOLVE_TIME_LIMIT",
     ("worst", "methods"): "mgc.search.worst:DEFAULT_METHODS",
     ("worst", "solves"): "mgc.search.driver:DEFAULT_EXACT_SOLVES",
     ("worst", "max_structures"): "mgc.search.exact.run:DEFAULT_MAX_STRUCTURES",
