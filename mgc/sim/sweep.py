@@ -48,6 +48,11 @@ ROUND_SERIES = ("tracked", "held", "quality", "planned_objective", "realised_obj
                 "planner_seconds")
 
 
+#: Modules of ``mgc/sim`` that :func:`simulator_version` leaves out: they analyse trials and
+#: compute none.
+_NOT_SIMULATOR = frozenset({"study.py"})
+
+
 def read_parameters(path: str | os.PathLike[str]) -> dict[str, Any]:
     """A TOML (``.toml``) or JSON (``.json``) file of parameters as a dict; one-line errors
     naming the file."""
@@ -72,12 +77,15 @@ def read_parameters(path: str | os.PathLike[str]) -> dict[str, Any]:
 
 
 def simulator_version() -> str:
-    """``"<mgc version>+sim.<16 hex digits>"``: the SHA-256 of the ``mgc/sim`` sources."""
+    """``"<mgc version>+sim.<16 hex digits>"``: the SHA-256 of the ``mgc/sim`` sources
+    (the simulator's; not :mod:`mgc.sim.study`, the analysis drawn from the trials)."""
     from mgc import __version__
 
     h = hashlib.sha256()
     folder = Path(__file__).resolve().parent
     for f in sorted(folder.glob("*.py")):
+        if f.name in _NOT_SIMULATOR:
+            continue
         h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     return f"{__version__}+sim.{h.hexdigest()[:16]}"
 

@@ -1,5 +1,6 @@
-"""The Section VI study (analysis/simulation_study.py) runs end to end on tiny parameters, so
-it cannot rot; the full study (20 trials a point) is run by hand and committed."""
+"""The Section VI study (mgc.sim.study, behind analysis/simulation_study.py and the report)
+runs end to end on tiny parameters, so it cannot rot; the full study (20 trials a point) is
+run by ``mgc reproduce`` and committed."""
 
 from __future__ import annotations
 
@@ -15,6 +16,12 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def _load():
+    import mgc.sim.study
+
+    return mgc.sim.study
+
+
+def _load_script():
     path = ROOT / "analysis" / "simulation_study.py"
     spec = importlib.util.spec_from_file_location("simulation_study", path)
     module = importlib.util.module_from_spec(spec)
@@ -61,7 +68,7 @@ def test_study_tables_claims_and_figures(tiny_study, tmp_path):
     for plot, arg, name in ((st.plot_fig4, f4, "f4.svg"), (st.plot_fig5, f5, "f5.png"),
                             (st.plot_planners, pl, "pl.pdf"), (st.plot_altitude, alt, "a.png")):
         assert plot(arg, tmp_path / name).stat().st_size > 1000
-    json.dumps(st._json_ready({"fig4": f4, "claims": cl}), allow_nan=False)
+    json.dumps(st.json_ready({"fig4": f4, "claims": cl}), allow_nan=False)
 
 
 def test_paired_differences_use_the_shared_seeds(tiny_study):
@@ -87,3 +94,34 @@ def test_benchmark_trial_function_reduced():
     r = module.trial({"robots": 2, "targets": 5, "rounds": 2}, 2)
     assert r["runs"] == 2 and 0 < r["planner_share"] < 1
     assert r["simulated_per_wall"] == pytest.approx(4.0 / r["wall_seconds"])
+
+
+def test_the_script_is_a_thin_wrapper_of_the_package():
+    script = _load_script()
+    import mgc.sim.study
+
+    assert script.fig4 is mgc.sim.study.fig4 and callable(script.main)
+
+
+def test_the_study_is_not_part_of_the_simulator_version(monkeypatch):
+    import mgc.sim.sweep as sweep
+
+    before = sweep.simulator_version()
+    monkeypatch.setattr(sweep, "_NOT_SIMULATOR", frozenset())
+    assert sweep.simulator_version() != before  # study.py would change it
+
+
+def test_write_simulation_section_tiny(tmp_path):
+    import mgc.sim.study as st
+
+    params = dict(st.QUICK, trials=2, rounds=2, targets=10, robots=(1, 2), speeds=(0.5, 1.0),
+                  planners=("greedy", "stay"), planner_robots=(2,), altitudes=(2.0, 4.0),
+                  motions=(), estimators=(), robust_robots=(1, 2), robust_speeds=(0.5, 1.0))
+    with Store(":memory:") as store:
+        res = st.write_simulation_section(tmp_path, params=params, store=store, workers=0,
+                                          formats=("png", "svg"))
+    assert sorted(res["figures"]) == sorted(f"{s}.{e}" for s in st.FIGURES for e in ("png", "svg"))
+    for name in res["figures"] + res["tables"]:
+        assert (tmp_path / name).stat().st_size > 100
+    assert all(isinstance(c["held"], bool) for c in res["claims"])
+    assert "| claim | held? | evidence |" in res["markdown"]
