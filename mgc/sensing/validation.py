@@ -48,7 +48,8 @@ from mgc.validation import check_choice, check_float, check_int, check_positive
 __all__ = ["PAPER", "FOOTPRINT_RADIUS_M", "FOOTPRINT_HEIGHT_M", "SOURCES", "MAX_SCALE",
            "footprint_half_angle_deg", "footprint_camera", "make_draws", "evaluate_case",
            "pooled", "fit_fov", "centroid_analysis", "fov_sweep", "section_vii_a",
-           "plot_section_vii_a", "write_sensing_section", "QUICK_SIZE", "FULL_SIZE"]
+           "plot_section_vii_a", "write_sensing_section", "section_vii_a_task", "QUICK_SIZE",
+           "FULL_SIZE"]
 
 #: The paper's Section VII-A numbers.
 PAPER: dict[str, Any] = {"mean_area_m2": 0.46, "mean_centroid_error_m": 0.28,
@@ -415,13 +416,24 @@ FULL_SIZE: dict[str, Any] = {"samples": 2000, "fit_samples": 2000, "centroid_sam
                              "map_grid": 41}
 
 
+def section_vii_a_task(params: dict[str, Any]) -> dict[str, Any]:
+    """The study task behind the report's full run: :func:`section_vii_a` at ``params``
+    (``{"quick": bool}`` for :data:`QUICK_SIZE` or :data:`FULL_SIZE`), a JSON record."""
+    size = dict(QUICK_SIZE if params.get("quick", True) else FULL_SIZE)
+    size.pop("map_grid")
+    return section_vii_a(**size)
+
+
 def write_sensing_section(out_dir: str | Path, *, quick: bool = True,
-                          formats=("png", "svg"), dpi: float | None = None) -> dict[str, Any]:
+                          formats=("png", "svg"), dpi: float | None = None,
+                          result: dict[str, Any] | None = None) -> dict[str, Any]:
     """Write the report's Sensing section into ``out_dir`` (which must exist): the Fig. 1(c)
     map ``sensing_fig1c`` and the Section VII-A figure ``sensing_validation`` in each of
     ``formats``, and the tables ``sensing_footprint_camera.csv``, ``sensing_fitted_fov.csv``
     and ``sensing_centroid.csv``. ``quick`` uses a few hundred targets per case (seconds)
-    instead of 2000 (minutes). Returns the file names and :func:`section_vii_a`'s result."""
+    instead of 2000 (minutes). ``result`` is :func:`section_vii_a`'s at that size when it
+    was computed already (by :func:`section_vii_a_task` on the study runner). Returns the
+    file names and :func:`section_vii_a`'s result."""
     import csv
     import io
 
@@ -436,7 +448,8 @@ def write_sensing_section(out_dir: str | Path, *, quick: bool = True,
         check_path(out / f"check.{fmt}", dpi=dpi)
     size = dict(QUICK_SIZE if quick else FULL_SIZE)
     grid = size.pop("map_grid")
-    result = section_vii_a(**size)
+    if result is None:
+        result = section_vii_a(**size)
     smap = uncertainty_map(grid=grid)
     figures = []
     for fmt in formats:

@@ -43,7 +43,8 @@ from mgc.validation import check_float, check_int, check_positive
 
 __all__ = ["QUICK", "FULL", "construction_table", "escape_bound", "tracker_row",
            "tracker_study", "TrackerStudy", "plot_construction", "plot_tracker_study",
-           "plot_convergence", "write_theory_section"]
+           "plot_convergence", "write_theory_section", "tracker_task", "tracker_jobs_params",
+           "tracker_study_params", "json_row"]
 
 #: Parameters of a quick run (the report's ``--quick``).
 QUICK: dict[str, Any] = {"alphas": (0.25, 0.5), "betas": (0.5, 1.0), "steps": 200,
@@ -313,10 +314,19 @@ def tracker_study(alphas: Sequence[float] = QUICK["alphas"],
                 print(f"alpha={a:g} beta={b:g}: construction "
                       f"{'held' if row['claim_construction'] else 'NOT HELD'}, control "
                       f"{row['control_factor']} ({row['seconds']:.1f} s)", flush=True)
-    params = {"alphas": list(alphas), "betas": list(betas), "k": k, "steps": steps,
-              "dp_start": dp_start, "dp_max_steps": dp_max_steps, "gap": gap,
-              "control_factors": list(control_factors), "horizon": "1.25 tau"}
+    params = tracker_study_params(dict(alphas=alphas, betas=betas, k=k, steps=steps,
+                                       dp_start=dp_start, dp_max_steps=dp_max_steps, gap=gap,
+                                       control_factors=control_factors))
     return TrackerStudy(tuple(rows), params)
+
+
+def tracker_study_params(p: dict[str, Any]) -> dict[str, Any]:
+    """:attr:`TrackerStudy.params` of a study run with the keyword arguments ``p`` (the
+    defaults of :func:`tracker_study` for those missing)."""
+    return {"alphas": list(p["alphas"]), "betas": list(p["betas"]), "k": p.get("k", 3),
+            "steps": p["steps"], "dp_start": p.get("dp_start", 32),
+            "dp_max_steps": p["dp_max_steps"], "gap": p.get("gap", 0.01),
+            "control_factors": list(p["control_factors"]), "horizon": "1.25 tau"}
 
 
 def plot_construction(instance: LineInstance, path: str | Path, *, dpi: float | None = None
@@ -451,17 +461,45 @@ def _write_csv(path: Path, rows: list[dict[str, Any]], columns: Sequence[str]) -
     return path
 
 
+def tracker_jobs_params(preset: str = "quick") -> list[dict[str, Any]]:
+    """The parameters of each row of ``preset``'s tracker study, in order, for
+    :func:`tracker_task` (one study job per row, so a long run resumes row by row)."""
+    from mgc.validation import check_choice
+
+    p = {"quick": QUICK, "full": FULL}[check_choice("preset", preset, ("quick", "full"))]
+    return [{"alpha": a, "beta": b, "steps": p["steps"], "dp_max_steps": p["dp_max_steps"],
+             "control_factors": list(p["control_factors"])}
+            for a in p["alphas"] for b in p["betas"]]
+
+
+def tracker_task(params: dict[str, Any]) -> dict[str, Any]:
+    """The study task of one tracker row: :func:`tracker_row` at ``params`` (keyword
+    arguments), the row without its traces (JSON)."""
+    row = tracker_row(**params)
+    return json_row(row)
+
+
+def json_row(row: dict[str, Any]) -> dict[str, Any]:
+    """A tracker row as JSON data (traces dropped, tuples as lists)."""
+    import json
+
+    return json.loads(json.dumps({k: v for k, v in row.items() if not k.startswith("_")}))
+
+
 def write_theory_section(out_dir: str | Path, *, preset: str = "quick",
                          formats: Sequence[str] = ("png", "svg"), dpi: float | None = None,
-                         ks: Sequence[int] = (3, 4, 5, 6, 8), progress: bool = False
-                         ) -> dict[str, Any]:
+                         ks: Sequence[int] = (3, 4, 5, 6, 8), progress: bool = False,
+                         rows: Sequence[dict[str, Any]] | None = None) -> dict[str, Any]:
     """Run the Theory studies (``preset`` ``"quick"`` or ``"full"``) and write into
     ``out_dir`` (which must exist): the figures ``theory_theorem1``, ``theory_trackers``,
     ``theory_convergence`` and ``theory_construction_k5`` in each of ``formats``, and the
     tables ``theory_construction.csv`` and ``theory_trackers.csv``. Returns the file names,
     the claims (per row and overall), the markdown of the tracker table and the study itself.
 
-    The figures' row is ``alpha = 0.5, beta = 1`` (both presets have it).
+    The figures' row is ``alpha = 0.5, beta = 1`` (both presets have it). ``rows`` are the
+    preset's tracker rows when computed already (:func:`tracker_task` on the study runner,
+    in the order of :func:`tracker_jobs_params`); then only the figures' row is run again,
+    for its traces.
     """
     from mgc.errors import InvalidArgumentError
     from mgc.plotting import check_path
@@ -476,8 +514,17 @@ def write_theory_section(out_dir: str | Path, *, preset: str = "quick",
     for fmt in formats:  # refuse a bad format before the work
         check_path(out / f"check.{fmt}", dpi=dpi)
     table = construction_table(ks, samples=40)
-    study = tracker_study(keep_traces=True, progress=progress, **params)
-    row = next(r for r in study.rows if r["alpha"] == 0.5 and r["beta"] == 1.0)
+    if rows is None:
+        study = tracker_study(keep_traces=True, progress=progress, **params)
+        row = next(r for r in study.rows if r["alpha"] == 0.5 and r["beta"] == 1.0)
+    else:
+        expected = [(q["alpha"], q["beta"]) for q in tracker_jobs_params(preset)]
+        if [(r["alpha"], r["beta"]) for r in rows] != expected:
+            raise InvalidArgumentError("rows", len(rows),
+                                       f"must be the {preset} preset's rows {expected}")
+        study = TrackerStudy(tuple(dict(r) for r in rows), dict(tracker_study_params(params)))
+        row = tracker_row(0.5, 1.0, keep_traces=True,
+                          **{k: v for k, v in params.items() if k not in ("alphas", "betas")})
     tr = row["_traces"]
     inst = construct(row["alpha"], row["beta"])
     figures: list[str] = []

@@ -1,0 +1,398 @@
+"""The adversarial curves: where the guarantees are tight, and the worst instances found.
+
+* **Greedy traps** (:func:`mgc.generators.adversarial.weighted_trap`, ``unweighted_trap``):
+  greedy / OPT against ``eps`` (weighted: ``(1 + eps) / 2``) and against ``n`` (unweighted:
+  ``(n + 1) / (2 n)``), for one gadget and for :data:`COPIES` shuffled copies, measured by
+  solving (greedy against the ILP, cross-checked by brute force where it fits) and compared
+  with the closed form the generator records.
+* **The LP-gap family** (``lp_gap``): OPT / LP against ``k`` with ``1 - (1 - 1/k)^k`` and
+  ``1 - 1/e``.
+* **The worst counterexamples**: when :mod:`mgc.search` (the exact adversary, ``mgc worst``)
+  is installed, its table on small sizes, one study job per (size, method) cell
+  (:func:`worst_task`); otherwise the shrunk counterexamples of the library
+  (``instances/counterexamples/``), each solved again here and compared with the value the
+  library recorded.
+
+Every instance is solved through the same jobs and rows as :mod:`mgc.report.optimum`.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import re
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mgc.report.document import Claim, Figure, Section, Table
+from mgc.report.optimum import LIBRARY, Entry, Plan, analyse
+
+__all__ = ["QUICK", "FULL", "COPIES", "plan", "rows_of", "claims", "worst_jobs", "worst_task",
+           "worst_rows", "library_counterexamples", "search_available", "write_section",
+           "FIGURES", "TABLES"]
+
+#: Gadgets in the shuffled many-robot variant of each trap.
+COPIES = 10
+
+QUICK: dict[str, Any] = {"eps": (0.5, 0.2, 0.1, 0.01, 0.001), "n": (1, 2, 5, 20, 100),
+                         "lp_gap_k": (2, 3, 4), "time_limit": 20.0, "brute_max": 20_000,
+                         "worst_sizes": ((2, 2, 2), (2, 2, 4)),
+                         "worst_methods": ("greedy", "local-search", "lp"),
+                         "worst_solves": 2000}
+FULL: dict[str, Any] = {"eps": (0.5, 0.2, 0.1, 0.05, 0.02, 0.01, 1e-3, 1e-4, 1e-5),
+                        "n": (1, 2, 3, 5, 10, 20, 50, 100, 200, 500),
+                        "lp_gap_k": (2, 3, 4, 5, 6), "time_limit": 60.0, "brute_max": 600_000,
+                        "worst_sizes": ((2, 2, 2), (2, 2, 3), (2, 2, 4), (3, 2, 4), (3, 3, 4)),
+                        "worst_methods": ("greedy", "lazy-greedy", "local-search",
+                                          "non-oblivious-local-search", "lp-round", "lp"),
+                        "worst_solves": 20000}
+
+METHODS = ("greedy", "ilp", "lp", "brute-force")
+FIGURES = ("adversarial_traps", "adversarial_lp_gap")
+TABLES = ("adversarial_rows.csv", "adversarial_worst.csv")
+
+
+def search_available() -> bool:
+    """Whether :mod:`mgc.search` (with its exact adversary's table) is installed."""
+    try:
+        return importlib.util.find_spec("mgc.search.worst") is not None
+    except ImportError:
+        return False
+
+
+def _solve_jobs(entry: Entry, methods: Sequence[str], preset: Mapping[str, Any]) -> list[Any]:
+    import mgc
+    from mgc.solvers import method_info
+    from mgc.studies.jobs import Job
+
+    out = []
+    for m in methods:
+        if m == "brute-force" and entry.assignments > preset["brute_max"]:
+            continue
+        info = method_info(m)
+        out.append(Job("mgc.report.tasks:solve", entry.instance, {"method": m},
+                       time_limit=preset["time_limit"] if info.takes_time_limit else None,
+                       version=f"{mgc.__version__}+{m}.{info.version}",
+                       labels={"file": entry.label, "set": entry.set}))
+    return out
+
+
+def library_counterexamples() -> list[tuple[Entry, str, dict[str, Any]]]:
+    """``(entry, objective, recorded)`` for each file of ``instances/counterexamples`` (the objective,
+    ``greedy/opt`` or ``opt/lp``, read from the command that wrote it) and the library's
+    record of it in ``solutions.json``."""
+    import mgc
+    from mgc.studies.comparison import load_solutions
+
+    folder = LIBRARY / "counterexamples"
+    sols = load_solutions(LIBRARY / "solutions.json")
+    doc = json.loads((LIBRARY / "solutions.json").read_text())
+    raw = {e["content_hash"]: e for e in doc["instances"]}
+    objectives = {}
+    for line in (folder / "commands.txt").read_text().splitlines():
+        m = re.search(r"--objective (\S+).* -o \S*?([^/\s]+\.json)", line)
+        if m and not line.lstrip().startswith("#"):
+            objectives[m.group(2)] = m.group(1)
+    out = []
+    for name in sorted(objectives):
+        inst = mgc.load(folder / name)
+        entry = Entry("counterexamples (library)", f"instances/counterexamples/{name}", inst,
+                      sols.by_hash.get(inst.content_hash))
+        out.append((entry, objectives[name], raw.get(inst.content_hash, {})))
+    return out
+
+
+def plan(preset: Mapping[str, Any] | str = "quick") -> Plan:
+    """The trap, LP-gap and (library) counterexample instances and their solve jobs."""
+    from mgc.generators import generate
+
+    p = dict({"quick": QUICK, "full": FULL}[preset] if isinstance(preset, str) else preset)
+    entries = []
+    for eps in p["eps"]:
+        entries.append(Entry("weighted trap", f"mgc generate weighted-trap --eps {eps:g}",
+                             generate("weighted-trap", eps=eps, seed=0)))
+        entries.append(Entry("weighted trap, shuffled copies",
+                             f"mgc generate weighted-trap --eps {eps:g} --robots {2 * COPIES} "
+                             "--shuffle --seed 0",
+                             generate("weighted-trap", eps=eps, robots=2 * COPIES,
+                                      shuffle=True, seed=0)))
+    for n in p["n"]:
+        entries.append(Entry("unweighted trap", f"mgc generate unweighted-trap --n {n}",
+                             generate("unweighted-trap", n=n, seed=0)))
+        entries.append(Entry("unweighted trap, shuffled copies",
+                             f"mgc generate unweighted-trap --n {n} --robots {2 * COPIES} "
+                             "--shuffle --seed 0",
+                             generate("unweighted-trap", n=n, robots=2 * COPIES, shuffle=True,
+                                      seed=0)))
+    for k in p["lp_gap_k"]:
+        entries.append(Entry("lp-gap", f"mgc generate lp-gap --k {k}",
+                             generate("lp-gap", k=k, seed=0)))
+    if not search_available():
+        for entry, _, _ in library_counterexamples():
+            entries.append(entry)
+    pl = Plan(p, entries)
+    pl.jobs = [_solve_jobs(e, METHODS, p) for e in entries]
+    return pl
+
+
+def rows_of(pl: Plan, outcomes: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """:func:`mgc.report.optimum.analyse` rows plus each family's parameter, its closed-form
+    ratio (``expected``) from the generator's recorded values, and for the LP-gap family
+    without a proven optimum the bracket ``[ilp objective, ilp bound] / LP``."""
+    rows = analyse(pl, outcomes)
+    by_label = {e.label: e for e in pl.entries}
+    ilp = {r["instance"]: r for r in rows if r["method"] == "ilp"}
+    lp = {r["instance"]: r for r in rows if r["method"] == "lp"}
+    for r in rows:
+        e = by_label[r["instance"]]
+        meta = e.instance.meta or {}
+        params = meta.get("parameters", {})
+        known = meta.get("known", {})
+        r["eps"] = params.get("eps")
+        r["n"] = params.get("n")
+        r["k"] = params.get("k")
+        r["expected"] = None
+        if r["method"] == "greedy" and known.get("opt"):
+            r["expected"] = known["greedy"] / known["opt"]
+        if r["method"] == "lp" and known.get("lp"):
+            r["expected"] = known["opt"] / known["lp"]
+        r["bracket_low"] = r["bracket_high"] = None
+        if r["method"] == "lp" and r["ratio"] is None and r["instance"] in ilp:
+            i, b = ilp[r["instance"]], lp[r["instance"]]["bound"]
+            if b and i["objective"] is not None:
+                r["bracket_low"] = i["objective"] / b
+                r["bracket_high"] = (i["bound"] / b) if i["bound"] is not None else None
+    return rows
+
+
+# ---------------------------------------------------------------------------- worst table
+def worst_jobs(preset: Mapping[str, Any]) -> list[Any]:
+    """One :func:`worst_task` job per (size, method) of ``preset`` (needs :mod:`mgc.search`)."""
+    import mgc
+    from mgc.studies.jobs import Job
+
+    return [Job("mgc.report.adversarial:worst_task",
+                {"size": list(size), "method": m, "solves": preset["worst_solves"]},
+                version=f"{mgc.__version__}+worst",
+                labels={"file": "x".join(map(str, size)), "method": m})
+            for size in preset["worst_sizes"] for m in preset["worst_methods"]]
+
+
+def worst_task(params: Mapping[str, Any]) -> dict[str, Any]:
+    """The study task of one cell of :func:`mgc.search.worst.worst_table`."""
+    from mgc.search.worst import worst_table
+
+    (row,) = worst_table([tuple(params["size"])], [params["method"]], solves=params["solves"],
+                         rng=0)
+    return row.to_dict()
+
+
+def worst_rows(pl: Plan, rows: Sequence[Mapping[str, Any]], outcomes: Mapping[str, Any],
+               preset: Mapping[str, Any]) -> tuple[list[dict[str, Any]], str]:
+    """The worst-counterexample table and where it comes from."""
+    from mgc.solvers.registry import lp_factor
+
+    if search_available():
+        out = []
+        for j in worst_jobs(preset):
+            o = outcomes.get(j.key)
+            if o is None or not o.ok:
+                out.append({"size": j.labels["file"], "objective": j.input["method"],
+                            "worst ratio": None, "status": f"error: {o.error if o else 'not run'}"})
+                continue
+            r = o.record
+            out.append({"size": "x".join(map(str, r["sizes"])), "objective": r["objective"],
+                        "worst ratio": r["ratio"], "infimum": r["infimum"],
+                        "attained": r["attained"], "status": r["status"],
+                        "guarantee": r["guarantee"],
+                        "held": None if r["guarantee"] is None else
+                        bool(r["infimum"] >= r["guarantee"] * (1 - 1e-9)),
+                        "instance": "x".join(map(str, r["instance_sizes"] or [])) or None,
+                        "violation": r["violation"]})
+        return out, ("the exact adversary of mgc.search (mgc worst), budget "
+                     f"{preset['worst_solves']} LP solves a cell")
+    out = []
+    by_inst: dict[str, dict[str, Mapping[str, Any]]] = {}
+    for r in rows:
+        by_inst.setdefault(r["instance"], {})[r["method"]] = r
+    for entry, objective, raw in library_counterexamples():
+        rs = by_inst.get(entry.label, {})
+        inst = entry.instance
+        k = inst.n_robots
+        if objective.startswith("greedy"):
+            measured = rs.get("greedy", {}).get("ratio")
+            recorded = (raw.get("greedy", {}).get("value", math.nan)
+                        / raw.get("optimum", {}).get("value", math.nan)) if raw else None
+            g = 0.5
+        else:
+            measured = rs.get("lp", {}).get("ratio")
+            recorded = (raw.get("optimum", {}).get("value", math.nan)
+                        / raw.get("lp", {}).get("value", math.nan)) if raw else None
+            g = lp_factor(k)
+        out.append({"size": f"{k}x{int(inst.trajectory_counts.max())}x{inst.n_targets}",
+                    "objective": objective, "instance": entry.label,
+                    "worst ratio": measured, "recorded": recorded, "guarantee": g,
+                    "held": None if measured is None else bool(measured >= g * (1 - 1e-9)),
+                    "status": "found by mgc search (sampling): an upper bound on the worst"})
+    return out, ("the shrunk counterexamples of the library (instances/counterexamples/, "
+                 "found by mgc search), solved again in this run")
+
+
+# ---------------------------------------------------------------------------- claims
+def claims(rows: Sequence[Mapping[str, Any]], worst: Sequence[Mapping[str, Any]],
+           worst_source: str) -> list[Claim]:
+    out = []
+    for fam, what in (("weighted trap", "(1 + eps) / 2"), ("unweighted trap", "(n + 1) / (2 n)")):
+        sel = [r for r in rows if r["set"].startswith(fam) and r["method"] == "greedy"
+               and r["ratio"] is not None and r["expected"] is not None]
+        if not sel:
+            continue
+        dev = max(abs(r["ratio"] - r["expected"]) for r in sel)
+        w = min(sel, key=lambda r: r["ratio"])
+        param = f"eps = {w['eps']:g}" if fam.startswith("weighted") else f"n = {w['n']}"
+        out.append(Claim(f"greedy/OPT = {what} on every {fam} (one gadget and shuffled copies)",
+                         dev <= 1e-9, f"{len(sel)} instances, largest deviation {dev:.2g}; "
+                         f"smallest ratio {w['ratio']:.6f} at {param}"))
+        out.append(Claim(f"the 1/2 guarantee is tight and holds on the {fam}s: greedy/OPT "
+                         "decreases towards 1/2, never below",
+                         all(r["ratio"] >= 0.5 * (1 - 1e-9) for r in sel) and w["ratio"] < 0.51,
+                         f"smallest {w['ratio']:.6f} ({param}), "
+                         f"{w['ratio'] - 0.5:.2g} above 1/2"))
+    lp = [r for r in rows if r["set"] == "lp-gap" and r["method"] == "lp"]
+    exact = [r for r in lp if r["ratio"] is not None]
+    if exact:
+        dev = max(abs(r["ratio"] - r["expected"]) for r in exact)
+        ks = ", ".join(str(r["k"]) for r in exact)
+        out.append(Claim("OPT/LP = 1 - (1 - 1/k)^k on the LP-gap family (the LP's worst case)",
+                         dev <= 1e-6, f"k = {ks}; largest deviation {dev:.2g}; smallest "
+                         f"{min(r['ratio'] for r in exact):.6f}, above 1 - 1/e = "
+                         f"{1 - math.exp(-1):.6f}"))
+    open_ = [r for r in lp if r["ratio"] is None and r["bracket_low"] is not None]
+    for r in open_:
+        out.append(Claim(f"OPT/LP on lp-gap k = {r['k']} within the time limit", None,
+                         f"the ILP did not prove the optimum: OPT/LP in [{r['bracket_low']:.6f}, "
+                         f"{r['bracket_high']:.6f}] (the construction gives "
+                         f"{r['expected']:.6f})"))
+    g = [r for r in rows if r["set"] == "lp-gap" and r["method"] == "greedy"
+         and r["ratio"] is not None]
+    if g:
+        out.append(Claim("greedy is optimal on the LP-gap family (every assignment is)",
+                         all(abs(r["ratio"] - 1) <= 1e-9 for r in g),
+                         ", ".join(f"k = {r['k']}: {r['ratio']:.6f}" for r in g)))
+    checked = [w for w in worst if w.get("held") is not None]
+    if worst:
+        bad = [w for w in checked if not w["held"]]
+        out.append(Claim("no counterexample beats a proven guarantee", not bad and bool(checked),
+                         f"{len(checked)} cells from {worst_source}; worst "
+                         + ", ".join(f"{w['objective']} {w['worst ratio']:.6f} ({w['size']})"
+                                     for w in sorted(checked, key=lambda w: w["worst ratio"])[:3])
+                         + (f"; below the guarantee: {bad}" if bad else "")))
+    return out
+
+
+# ---------------------------------------------------------------------------- figures
+def plot_traps(rows: Sequence[Mapping[str, Any]], path: Any, *, dpi: float | None = None) -> Path:
+    from mgc import plotting
+
+    with plotting.figure(path, width="page", ncols=2, aspect=0.75, dpi=dpi,
+                         title="Greedy traps: the 1/2 guarantee is tight",
+                         caption="Markers: greedy / OPT measured (greedy against the proven "
+                         "ILP optimum); lines: the closed forms (1 + eps)/2 and (n + 1)/(2n); "
+                         f"open markers: {COPIES} shuffled copies of the gadget; dotted: 1/2."
+                         ) as (fig, (a, b)):
+        for ax, fam, key, formula in ((a, "weighted trap", "eps", lambda x: (1 + x) / 2),
+                                      (b, "unweighted trap", "n", lambda x: (x + 1) / (2 * x))):
+            for i, variant in enumerate((fam, f"{fam}, shuffled copies")):
+                sel = sorted((r for r in rows if r["set"] == variant and r["method"] == "greedy"
+                              and r["ratio"] is not None), key=lambda r: r[key])
+                if not sel:
+                    continue
+                ax.plot([r[key] for r in sel], [r["ratio"] for r in sel], ls="none",
+                        marker=plotting.marker(i), color=plotting.color(i),
+                        mfc="none" if i else plotting.color(i),
+                        ms=6 if i else 4, label="shuffled copies" if i else "one gadget")
+                if not i:
+                    xs = np.geomspace(min(r[key] for r in sel), max(r[key] for r in sel), 100)
+                    ax.plot(xs, formula(xs), color="black", lw=0.9, label="closed form")
+            ax.axhline(0.5, color="grey", ls=":", lw=1.0)
+            ax.set_xscale("log")
+            ax.set_ylim(0.45, 1.05)
+        a.invert_xaxis()
+        plotting.axis_labels(a, r"$\varepsilon$ (dimensionless)", "greedy / OPT")
+        plotting.axis_labels(b, "n (targets per set)", "greedy / OPT")
+        a.set_title(r"(a) weighted trap, $\varepsilon \to 0$")
+        b.set_title(r"(b) unweighted trap, $n \to \infty$")
+        plotting.legend(b, loc="upper right")
+    return Path(path)
+
+
+def plot_lp_gap(rows: Sequence[Mapping[str, Any]], path: Any, *, dpi: float | None = None
+                ) -> Path:
+    from mgc import plotting
+    from mgc.solvers.registry import lp_factor
+
+    sel = sorted((r for r in rows if r["set"] == "lp-gap" and r["method"] == "lp"),
+                 key=lambda r: r["k"])
+    with plotting.figure(path, width="column", aspect=0.8, dpi=dpi,
+                         title="The LP-gap family: OPT / LP",
+                         caption="Markers: OPT (proven by the ILP) over the certified LP value; "
+                         "a bar where the ILP hit its time limit (its incumbent and bound); "
+                         "line: 1 - (1 - 1/k)^k; dashed: 1 - 1/e.") as (fig, ax):
+        ks = np.arange(1, max([r["k"] for r in sel] + [2]) + 2)
+        ax.plot(ks, [lp_factor(int(k)) for k in ks], color="black", lw=0.9,
+                label=r"$1 - (1 - 1/k)^k$")
+        ax.axhline(1 - math.exp(-1), color="grey", ls="--", lw=0.8, label=r"$1 - 1/e$")
+        ex = [r for r in sel if r["ratio"] is not None]
+        ax.plot([r["k"] for r in ex], [r["ratio"] for r in ex], ls="none",
+                marker=plotting.marker(0), color=plotting.color(0), label="measured")
+        for r in sel:
+            if r["ratio"] is None and r["bracket_low"] is not None:
+                ax.errorbar([r["k"]], [(r["bracket_low"] + r["bracket_high"]) / 2],
+                            yerr=[[(r["bracket_high"] - r["bracket_low"]) / 2]] * 2,
+                            color=plotting.color(1), marker="_", label="ILP cut by its limit")
+        plotting.axis_labels(ax, "robots k (count)", "OPT / LP")
+        ax.set_ylim(0.6, 1.02)
+        plotting.legend(ax, loc="upper right")
+    return Path(path)
+
+
+# ---------------------------------------------------------------------------- section
+def write_section(pl: Plan, outcomes: Mapping[str, Any], out: Any, *,
+                  formats: Sequence[str] = ("png", "svg"), dpi: float | None = None) -> Section:
+    from mgc.studies.store import write_table
+
+    rows = rows_of(pl, outcomes)
+    worst, source = worst_rows(pl, rows, outcomes, pl.preset)
+    cl = claims(rows, worst, source)
+    figs = []
+    for stem, plot, caption in (("adversarial_traps", plot_traps,
+                                 "Greedy / OPT on the traps as eps shrinks and n grows."),
+                                ("adversarial_lp_gap", plot_lp_gap,
+                                 "OPT / LP on the LP-gap family against 1 - 1/e.")):
+        for f in formats:
+            plot(rows, out.claim(f"{stem}.{f}"), dpi=dpi)
+        figs.append(Figure(stem, caption, tuple(formats)))
+    write_table(rows, out.claim("adversarial_rows.csv"))
+    write_table(worst, out.claim("adversarial_worst.csv"))
+    curve = [r for r in rows if r["method"] in ("greedy", "lp") and r["expected"] is not None
+             and not r["set"].endswith("copies")]
+    text = [
+        "The guarantees are tight, measured rather than assumed: each instance is solved "
+        "(greedy, the ILP, the LP, brute force where it fits) and the measured ratio is "
+        "compared with the closed form the generator documents. Trap parameters: eps in "
+        f"{', '.join(f'{e:g}' for e in pl.preset['eps'])}; n in "
+        f"{', '.join(map(str, pl.preset['n']))}; LP-gap k in "
+        f"{', '.join(map(str, pl.preset['lp_gap_k']))} (k^k targets).",
+        f"Worst counterexamples: {source}.",
+    ]
+    return Section("adversarial", "Adversarial instances: where the guarantees are tight",
+                   text, cl, figs, [
+                       Table("adversarial_rows.csv", "Measured against the closed form:", curve,
+                             ["set", "name", "method", "eps", "n", "k", "ratio", "expected",
+                              "seconds"]),
+                       Table("adversarial_worst.csv", "Worst counterexamples:", worst),
+                   ])
