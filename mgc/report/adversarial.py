@@ -257,11 +257,17 @@ def claims(rows: Sequence[Mapping[str, Any]], worst: Sequence[Mapping[str, Any]]
         out.append(Claim(f"greedy/OPT = {what} on every {fam} (one gadget and shuffled copies)",
                          dev <= 1e-9, f"{len(sel)} instances, largest deviation {dev:.2g}; "
                          f"smallest ratio {w['ratio']:.6f} at {param}"))
+        key = "eps" if fam.startswith("weighted") else "n"
+        one = sorted((r for r in sel if r["set"] == fam), key=lambda r: r[key],
+                     reverse=key == "eps")  # in the direction of the limit
+        falling = all(b["ratio"] < a["ratio"] for a, b in zip(one, one[1:]))
+        seq = " > ".join(f"{r['ratio']:.6g}" for r in one)
         out.append(Claim(f"the 1/2 guarantee is tight and holds on the {fam}s: greedy/OPT "
-                         "decreases towards 1/2, never below",
-                         all(r["ratio"] >= 0.5 * (1 - 1e-9) for r in sel) and w["ratio"] < 0.51,
-                         f"smallest {w['ratio']:.6f} ({param}), "
-                         f"{w['ratio'] - 0.5:.2g} above 1/2"))
+                         f"falls towards 1/2 as {'eps shrinks' if key == 'eps' else 'n grows'}, "
+                         "never below",
+                         all(r["ratio"] >= 0.5 * (1 - 1e-9) for r in sel) and falling,
+                         f"{seq}; smallest "
+                         f"{w['ratio']:.6f} ({param}), {w['ratio'] - 0.5:.2g} above 1/2"))
     lp = [r for r in rows if r["set"] == "lp-gap" and r["method"] == "lp"]
     exact = [r for r in lp if r["ratio"] is not None]
     if exact:

@@ -102,8 +102,14 @@ class Entry:
     known: Mapping[str, Any] | None = None
 
     @property
-    def assignments(self) -> float:
-        return float(np.prod(self.instance.trajectory_counts.astype(float)))
+    def assignments(self) -> int:
+        """The number of assignments, or the first partial product above 10^9."""
+        total = 1
+        for c in self.instance.trajectory_counts:
+            total *= int(c)
+            if total > 10 ** 9:
+                break
+        return total
 
 
 @dataclass

@@ -34,7 +34,7 @@ from typing import Any
 from mgc.report.document import Claim, Figure, Output, Report, Section, Table, render_html, \
     render_markdown
 
-__all__ = ["PRESETS", "reproduce", "section_files", "STORE_NAME"]
+__all__ = ["PRESETS", "SECTIONS", "reproduce", "section_files", "STORE_NAME"]
 
 #: What each preset runs (the study modules' own presets by name).
 PRESETS: dict[str, dict[str, Any]] = {
@@ -42,6 +42,15 @@ PRESETS: dict[str, dict[str, Any]] = {
               "sensing_quick": True, "simulation": "quick"},
     "full": {"optimum": "full", "adversarial": "full", "theory": "full",
              "sensing_quick": False, "simulation": "full"},
+}
+
+#: The sections, in the report's order: key -> title.
+SECTIONS: dict[str, str] = {
+    "optimum": "Greedy against the optimum",
+    "adversarial": "Adversarial instances: where the guarantees are tight",
+    "theory": "Theorem 1: no tracker keeps alpha",
+    "sensing": "Sensing: Fig. 1(c) and Section VII-A",
+    "simulation": "Simulation: Section VI",
 }
 
 #: The store inside the output folder (unless ``store`` is given).
@@ -190,14 +199,15 @@ def _sensing(out: Output, quick: bool, result: dict[str, Any] | None, formats: S
                    cl, figs, tables)
 
 
-def _simulation(out: Output, preset: str, store: Any, workers: int | None,
+def _simulation(out: Output, preset: str | dict[str, Any], store: Any, workers: int | None,
                 scheduler: str | None, formats: Sequence[str], dpi: float | None,
                 progress: bool, command: str) -> Section:
     from mgc.sim.study import write_simulation_section
 
-    res = write_simulation_section(out.path, quick=preset == "quick", store=store,
-                                   workers=workers, scheduler=scheduler, formats=formats, dpi=dpi,
-                                   progress=progress, command=command)
+    params = preset if isinstance(preset, dict) else None
+    res = write_simulation_section(out.path, quick=preset == "quick", params=params,
+                                   store=store, workers=workers, scheduler=scheduler,
+                                   formats=formats, dpi=dpi, progress=progress, command=command)
     for name in res["figures"] + res["tables"]:
         out.claim(name)
     st = res["study"]
@@ -209,9 +219,9 @@ def _simulation(out: Output, preset: str, store: Any, workers: int | None,
         "(trial t of every grid point on seed t: the same target paths everywhere, so "
         "differences are paired). A claim holds when its paired 95% confidence interval is on "
         "the claimed side of 0.",
-        f"Preset `{preset}`: {p['trials']} trials a point, {p['rounds']} rounds a trial"
+        f"{p['trials']} trials a point, {p['rounds']} rounds a trial"
         + (" -- too few trials for every interval to settle: claims marked NOT held here "
-           "may hold with the full run." if preset == "quick" else "."),
+           "may hold with the full run." if p["trials"] < 10 else "."),
     ]
     figs = [Figure("sim_fig4", "Fig. 4 reproduced: targets tracked and quality against the "
                    "team size.", tuple(formats)),
@@ -234,12 +244,17 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
               workers: int | None = None, scheduler: str | None = None,
               dpi: float | None = None, store: str | os.PathLike[str] | None = None,
               formats: Sequence[str] = ("png", "svg"), progress: bool = False,
-              log: Callable[[str], None] | None = None, command: str | None = None
-              ) -> dict[str, Any]:
+              log: Callable[[str], None] | None = None, command: str | None = None,
+              sections: Sequence[str] | None = None,
+              presets: dict[str, Any] | None = None) -> dict[str, Any]:
     """Run every study and write the report into ``out_dir`` (see the module docstring).
 
+    ``sections`` (keys of :data:`SECTIONS`) runs only those; ``presets`` overrides entries of
+    the preset (``{"optimum": {...}}``: a study module's preset dict): both are for small
+    runs such as the tests', the command line always runs everything.
+
     Returns ``{"report": Report, "files": [...], "seconds", "failed_sections",
-    "job_errors", "jobs": {"computed", "from_store"}}``.
+    "job_errors", "timings", "jobs": {"computed", "from_store", "total"}}``.
     """
     from mgc.errors import InvalidArgumentError
     from mgc.plotting import check_path
@@ -254,7 +269,11 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
     t0 = time.perf_counter()
     say = log or (lambda text: None)
     name = "quick" if quick else "full"
-    preset = PRESETS[name]
+    preset = {**PRESETS[name], **(presets or {})}
+    chosen = tuple(SECTIONS) if sections is None else tuple(sections)
+    for key in chosen:
+        if key not in SECTIONS:
+            raise InvalidArgumentError("sections", key, f"must be among {', '.join(SECTIONS)}")
     if workers is not None:
         check_int("--workers", workers, minimum=0)
     if workers is not None and scheduler is not None:
@@ -268,20 +287,23 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
     if store is None:
         store_path.parent.mkdir(exist_ok=True)
 
-    opt_plan = optimum.plan(preset["optimum"])
-    adv_plan = adversarial.plan(preset["adversarial"])
-    theory_params = tracker_jobs_params(preset["theory"])
+    opt_plan = optimum.plan(preset["optimum"]) if "optimum" in chosen else None
+    adv_plan = adversarial.plan(preset["adversarial"]) if "adversarial" in chosen else None
     theory_jobs = [Job("mgc.theory.study:tracker_task", p,
                        labels={"file": f"theorem1 alpha={p['alpha']:g} beta={p['beta']:g}"})
-                   for p in theory_params]
-    sensing_job = Job("mgc.sensing.validation:section_vii_a_task",
-                      {"quick": preset["sensing_quick"]}, labels={"file": "section VII-A"})
-    worst = adversarial.worst_jobs(adv_plan.preset) if adversarial.search_available() else []
+                   for p in tracker_jobs_params(preset["theory"])] if "theory" in chosen else []
+    sensing_jobs = [Job("mgc.sensing.validation:section_vii_a_task",
+                        {"quick": preset["sensing_quick"]}, labels={"file": "section VII-A"})
+                    ] if "sensing" in chosen else []
+    worst = (adversarial.worst_jobs(adv_plan.preset)
+             if adv_plan is not None and adversarial.search_available() else [])
     # The slow jobs first, so that the many small solves fill the workers around them.
-    jobs = [*theory_jobs, sensing_job, *worst, *opt_plan.all_jobs, *adv_plan.all_jobs]
+    jobs = [*theory_jobs, *sensing_jobs, *worst,
+            *(opt_plan.all_jobs if opt_plan else []), *(adv_plan.all_jobs if adv_plan else [])]
     timings: dict[str, float] = {}
+    n_jobs = len({j.key for j in jobs})  # the same solve may serve two sections
     with Store(store_path) as st:
-        say(f"mgc reproduce: {len(jobs)} study jobs (store {store_path})")
+        say(f"mgc reproduce: {n_jobs} study jobs (store {store_path})")
         t = time.perf_counter()
         rep = run_jobs(jobs, store=st, workers=workers, scheduler=scheduler, progress=progress)
         timings["jobs"] = time.perf_counter() - t
@@ -314,23 +336,24 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
             return [outcomes[j.key].record for j in theory_jobs]
 
         def sensing_result() -> dict[str, Any]:
-            o = outcomes[sensing_job.key]
+            o = outcomes[sensing_jobs[0].key]
             if not o.ok:
                 raise RuntimeError(f"the Section VII-A study failed: {o.error}")
             return o.record
 
-        build("optimum", "Greedy against the optimum",
-              lambda: optimum.write_section(opt_plan, outcomes, out, formats=formats, dpi=dpi))
-        build("adversarial", "Adversarial instances: where the guarantees are tight",
-              lambda: adversarial.write_section(adv_plan, outcomes, out, formats=formats,
-                                                dpi=dpi))
-        build("theory", "Theorem 1: no tracker keeps alpha",
-              lambda: _theory(out, preset["theory"], theory_rows(), formats, dpi))
-        build("sensing", "Sensing: Fig. 1(c) and Section VII-A",
-              lambda: _sensing(out, preset["sensing_quick"], sensing_result(), formats, dpi))
-        build("simulation", "Simulation: Section VI",
-              lambda: _simulation(out, preset["simulation"], st, workers, scheduler, formats,
-                                  dpi, progress, command))
+        builders = {
+            "optimum": lambda: optimum.write_section(opt_plan, outcomes, out, formats=formats,
+                                                     dpi=dpi),
+            "adversarial": lambda: adversarial.write_section(adv_plan, outcomes, out,
+                                                             formats=formats, dpi=dpi),
+            "theory": lambda: _theory(out, preset["theory"], theory_rows(), formats, dpi),
+            "sensing": lambda: _sensing(out, preset["sensing_quick"], sensing_result(),
+                                        formats, dpi),
+            "simulation": lambda: _simulation(out, preset["simulation"], st, workers,
+                                              scheduler, formats, dpi, progress, command),
+        }
+        for key in chosen:
+            build(key, SECTIONS[key], builders[key])
     seconds = time.perf_counter() - t0
     try:
         load = os.getloadavg()
@@ -344,7 +367,7 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
         "proven optimum. Every verdict below is computed by this run from its own numbers.",
         f"Generated by `{command}` (preset `{name}`) with mgc {mgc.__version__}, Python "
         f"{platform.python_version()}, in {seconds:.0f} s on {os.cpu_count()} CPUs"
-        + (f" (load average {load[0]:.1f} at the end)" if load else "") + f"; {len(jobs)} "
+        + (f" (load average {load[0]:.1f} at the end)" if load else "") + f"; {n_jobs} "
         f"study jobs ({rep.computed} computed in this run, {rep.from_store} from the store) "
         "plus the simulation's trials. Figures: PNG (embedded in report.html) and SVG; tables: "
         "CSV, all in this folder.",
@@ -363,4 +386,4 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
                 "python": sys.version.split()[0], "mgc": mgc.__version__})
     return {"report": report, "files": list(out.written), "seconds": seconds,
             "failed_sections": failed, "job_errors": rep.errors, "timings": timings,
-            "jobs": {"computed": rep.computed, "from_store": rep.from_store, "total": len(jobs)}}
+            "jobs": {"computed": rep.computed, "from_store": rep.from_store, "total": n_jobs}}

@@ -1,0 +1,63 @@
+"""The adversarial curves on tiny parameters: measured ratios equal the closed forms, the
+worst-counterexample table (the library's, or mgc.search's when installed)."""
+
+from __future__ import annotations
+
+import pytest
+
+from mgc.report import adversarial
+from mgc.report.document import Output
+from mgc.studies import Store, run_jobs
+
+from .conftest import TINY_ADVERSARIAL
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    pl = adversarial.plan(TINY_ADVERSARIAL)
+    jobs = pl.all_jobs
+    if adversarial.search_available():
+        jobs += adversarial.worst_jobs(pl.preset)
+    with Store(":memory:") as store:
+        rep = run_jobs(jobs, store=store, workers=0)
+    return pl, {o.job.key: o for o in rep.outcomes}
+
+
+def test_measured_ratios_equal_the_closed_forms(tiny):
+    pl, outcomes = tiny
+    rows = adversarial.rows_of(pl, outcomes)
+    greedy = [r for r in rows if r["method"] == "greedy" and "trap" in r["set"]]
+    assert len(greedy) == 2 * (len(TINY_ADVERSARIAL["eps"]) + len(TINY_ADVERSARIAL["n"]))
+    for r in greedy:
+        assert r["ratio"] == pytest.approx(r["expected"], abs=1e-12)
+        formula = (1 + r["eps"]) / 2 if r["eps"] is not None else (r["n"] + 1) / (2 * r["n"])
+        assert r["expected"] == pytest.approx(formula)
+    lp = [r for r in rows if r["method"] == "lp" and r["set"] == "lp-gap"]
+    assert [r["k"] for r in lp] == [2, 3]
+    assert [round(r["ratio"], 9) for r in lp] == [0.75, round(19 / 27, 9)]
+
+
+def test_claims_hold_and_can_fail(tiny):
+    pl, outcomes = tiny
+    rows = adversarial.rows_of(pl, outcomes)
+    worst, source = adversarial.worst_rows(pl, rows, outcomes, pl.preset)
+    assert worst and all(w["worst ratio"] is not None for w in worst)
+    cl = adversarial.claims(rows, worst, source)
+    assert len(cl) >= 6 and all(c.held is True for c in cl), [c for c in cl if not c.held]
+    bad = [dict(r) for r in rows]
+    next(r for r in bad if r["method"] == "greedy" and r["set"] == "weighted trap")["ratio"] = 0.9
+    assert adversarial.claims(bad, worst, source)[0].held is False
+
+
+def test_library_counterexamples_are_read_with_their_objective():
+    found = adversarial.library_counterexamples()
+    assert {obj for _, obj, _ in found} == {"greedy/opt", "opt/lp"}
+    assert all(rec.get("optimum", {}).get("tag") == "opt" for _, _, rec in found)
+
+
+def test_write_section(tiny, tmp_path):
+    pl, outcomes = tiny
+    sec = adversarial.write_section(pl, outcomes, Output(tmp_path), formats=("svg",), dpi=60)
+    assert sorted(sec.files) == sorted([f"{s}.svg" for s in adversarial.FIGURES]
+                                       + list(adversarial.TABLES))
+    assert all((tmp_path / f).stat().st_size > 200 for f in sec.files)

@@ -1,0 +1,97 @@
+"""The report as data: Markdown and HTML say the same, the page is self-contained, the output
+folder is handled safely."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from mgc.errors import InvalidArgumentError
+from mgc.report.document import (MANIFEST, Claim, Figure, Output, Report, Section, Table,
+                                 markdown_table, markdown_to_html, render_html,
+                                 render_markdown)
+
+from ._html import check_page
+
+
+def _report(tmp_path):
+    from mgc import plotting
+
+    with plotting.figure(tmp_path / "demo.png", title="demo") as (fig, ax):
+        ax.plot([0, 1], [0, 1])
+    with plotting.figure(tmp_path / "demo.svg", title="demo") as (fig, ax):
+        ax.plot([0, 1], [0, 1])
+    (tmp_path / "t.csv").write_text("a,b\n1,2\n")
+    sec = Section("s1", "First & second", ["Text with `code`, **bold** and a [file](t.csv)."],
+                  [Claim("x >= 1/2", True, "worst 0.5"), Claim("y < 0", False, "y = 3 | z"),
+                   Claim("z?", None, "too few")],
+                  [Figure("demo", "A $\\alpha$ figure <b>")],
+                  [Table("t.csv", "The table:", [{"a": 1, "b": 2.123456789}])],
+                  extra_markdown="### More\n\n| p | q |\n|---|---|\n| 1 | 2 |\n\n- one\n- two")
+    return Report("Title <x>", ["Pre [link](https://example.org) amble"], [sec])
+
+
+def test_markdown_links_every_file_and_states_each_claim(tmp_path):
+    rep = _report(tmp_path)
+    md = render_markdown(rep)
+    for f in rep.files:
+        assert f"]({f})" in md
+    assert "**1 of 3 claims held** (1 not held, 1 undecided)" in md
+    assert "| x >= 1/2 | **held** | worst 0.5 |" in md
+    assert "y = 3 \\| z" in md and "**NOT held**" in md and "**undecided**" in md
+    assert rep.files == ["demo.png", "demo.svg", "t.csv"]
+
+
+def test_html_is_self_contained_and_well_formed(tmp_path):
+    rep = _report(tmp_path)
+    page = render_html(rep, tmp_path)
+    c = check_page(page)
+    assert c.problems == []
+    assert len(c.images) == 1 and set(c.links) == {"demo.png", "demo.svg", "t.csv"}
+    assert "&lt;b&gt;" in page and "Title &lt;x&gt;" in page  # text is escaped
+    assert "https://example.org" in page and 'href="https' not in page  # no external link
+    assert '<span class="not">NOT held</span>' in page
+    assert "<table><thead><tr><th>p</th>" in page and "<li>two</li>" in page
+
+
+def test_markdown_helpers():
+    assert markdown_table([{"a": 1.0, "b": None}]) == "| a | b |\n|---|---|\n| 1 | - |"
+    assert "3 more rows" in markdown_table([{"a": i} for i in range(5)], max_rows=2)
+    assert markdown_to_html("# T\n\nplain *it*") == "<h2>T</h2>\n<p>plain <i>it</i></p>"
+
+
+def test_output_refuses_a_file_and_foreign_files(tmp_path):
+    f = tmp_path / "plain"
+    f.write_text("x")
+    with pytest.raises(InvalidArgumentError, match="not a directory"):
+        Output(f)
+    with pytest.raises(InvalidArgumentError, match="name a folder"):
+        Output("")
+    d = tmp_path / "new" / "deep"
+    out = Output(d)  # created with its parents
+    assert d.is_dir()
+    (d / "report.md").write_text("mine")
+    with pytest.raises(InvalidArgumentError, match="did not write .*report.md"):
+        out.check(["report.md", "report.html"])
+    assert (d / "report.md").read_text() == "mine"  # never touched
+    with pytest.raises(InvalidArgumentError, match="plain file name"):
+        out.claim("../escape.md")
+
+
+def test_output_overwrites_only_its_own_files_and_deletes_nothing(tmp_path):
+    out = Output(tmp_path)
+    out.check(["a.md"])
+    out.write_text("a.md", "one")
+    (tmp_path / "keep.txt").write_text("user's")
+    out.finish({"command": "test"})
+    doc = json.loads((tmp_path / MANIFEST).read_text())
+    assert doc["files"] == ["a.md"] and doc["command"] == "test"
+    again = Output(tmp_path)
+    again.check(["a.md"])  # written by the report before: may be overwritten
+    again.write_text("a.md", "two")
+    again.finish({})
+    assert (tmp_path / "a.md").read_text() == "two"
+    assert (tmp_path / "keep.txt").read_text() == "user's"
+    with pytest.raises(InvalidArgumentError, match="keep.txt"):
+        again.check(["keep.txt"])

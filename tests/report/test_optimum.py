@@ -1,0 +1,93 @@
+"""Greedy against the optimum on tiny sets: the plan, the rows, the claims (which can fail),
+the figures and tables."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+from mgc.report import optimum
+from mgc.report.document import Output
+from mgc.studies import Store, run_jobs
+
+from .conftest import TINY_OPTIMUM
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    pl = optimum.plan(TINY_OPTIMUM)
+    with Store(":memory:") as store:
+        rep = run_jobs(pl.all_jobs, store=store, workers=0)
+    return pl, {o.job.key: o for o in rep.outcomes}
+
+
+def test_plan_covers_the_library_fresh_families_and_the_ladder(tiny):
+    pl, _ = tiny
+    sets = {e.set for e in pl.entries}
+    assert any(s.startswith("library: ") for s in sets)
+    assert {f"generated: {f}" for f in optimum.FAMILIES} <= sets
+    assert "size ladder: geometric paper density" in sets
+    seeds = [int(e.label.rsplit(" ", 1)[1]) for e in pl.entries if e.set.startswith("generated")]
+    assert min(seeds) >= optimum.FRESH_SEED  # not the library's seeds
+    for e, jobs in zip(pl.entries, pl.jobs):
+        methods = {j.method for j in jobs}
+        assert {"greedy", "ilp", "lp"} <= methods
+        assert ("brute-force" in methods) == (e.assignments <= TINY_OPTIMUM["brute_max"])
+        assert all(j.task == "mgc.report.tasks:solve" for j in jobs)
+    assert len({j.key for j in pl.all_jobs}) == len(pl.all_jobs)
+
+
+def test_rows_ratios_and_claims(tiny):
+    pl, outcomes = tiny
+    rows = optimum.analyse(pl, outcomes)
+    assert all(r["opt"] is not None for r in rows)  # tiny instances: all proven
+    g = [r for r in rows if r["method"] == "greedy"]
+    assert all(0.5 <= r["ratio"] <= 1 + 1e-12 and r["bound_over_opt"] >= 1 - 1e-9 for r in g)
+    lp = [r for r in rows if r["method"] == "lp"]
+    assert all(r["ratio"] <= 1 + 1e-9 and r["held"] for r in lp)
+    ilp = [r for r in rows if r["method"] == "ilp"]
+    assert all(abs(r["ratio"] - 1) < 1e-9 for r in ilp)
+    cl = optimum.claims(rows)
+    assert cl and all(c.held is True for c in cl), [c for c in cl if c.held is not True]
+    assert "greedy/OPT >= 1/2" in cl[0].text and f"{len(g)} instances" in cl[0].evidence
+
+
+def test_a_broken_method_fails_its_claim(tiny):
+    pl, outcomes = tiny
+    rows = copy.deepcopy(optimum.analyse(pl, outcomes))
+    victim = next(r for r in rows if r["method"] == "greedy" and r["robots"] >= 2)
+    victim["ratio"], victim["held"] = 0.4, False
+    cl = {c.text: c for c in optimum.claims(rows)}
+    assert cl["greedy/OPT >= 1/2 on every instance with a proven optimum (Theorem 2)"].held is False
+    every = next(c for t, c in cl.items() if t.startswith("every method's ratio"))
+    assert every.held is False and "greedy on 1" in every.evidence
+    victim2 = next(r for r in rows if r["method"] == "ilp")
+    victim2["exact_disagree"] = "brute-force 1.0"
+    other = next(r for r in rows if r["instance"] == victim2["instance"] and r["method"] == "greedy")
+    other["exact_disagree"] = "brute-force 1.0"
+    assert next(c for c in optimum.claims(rows) if c.text.startswith("the exact")).held is False
+
+
+def test_optimum_of_prefers_this_run_and_reports_disagreement():
+    e = optimum.Entry("s", "x", None, {"tag": "optimal", "value": 2.0})
+    v, src, bad = optimum.optimum_of(e, {"ilp": {"status": "optimal", "objective": 2.0},
+                                         "brute-force": {"status": "optimal", "objective": 2.5}})
+    assert (v, src) == (2.0, "ilp (this run)") and bad == ["brute-force 2.5"]
+    v, src, bad = optimum.optimum_of(e, {"ilp": {"status": "feasible", "objective": 1.0}})
+    assert (v, src, bad) == (2.0, "library (proven)", [])
+    e2 = optimum.Entry("s", "x", None, {"tag": "best_known", "value": 2.0})
+    assert optimum.optimum_of(e2, {})[0] is None
+
+
+def test_write_section_files_and_time_table(tiny, tmp_path):
+    pl, outcomes = tiny
+    out = Output(tmp_path)
+    sec = optimum.write_section(pl, outcomes, out, formats=("png", "svg"), dpi=60)
+    for f in sec.files:
+        assert (tmp_path / f).stat().st_size > 200, f
+    assert sorted(sec.files) == sorted([f"{s}.{x}" for s in optimum.FIGURES for x in ("png", "svg")]
+                                       + list(optimum.TABLES))
+    table, slopes = optimum.time_table(optimum.analyse(pl, outcomes))
+    assert {r["robots"] for r in table} == set(TINY_OPTIMUM["ladder"])
+    assert slopes == {}  # no size of the tiny ladder reaches SLOPE_MIN_NNZ
