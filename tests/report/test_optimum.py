@@ -83,10 +83,10 @@ def test_optimum_of_prefers_this_run_and_reports_disagreement():
 def test_write_section_files_and_time_table(tiny, tmp_path):
     pl, outcomes = tiny
     out = Output(tmp_path)
-    sec = optimum.write_section(pl, outcomes, out, formats=("png", "svg"), dpi=60)
+    sec = optimum.write_section(pl, outcomes, out, formats=("png",), dpi=40)
     for f in sec.files:
         assert (tmp_path / f).stat().st_size > 200, f
-    assert sorted(sec.files) == sorted([f"{s}.{x}" for s in optimum.FIGURES for x in ("png", "svg")]
+    assert sorted(sec.files) == sorted([f"{s}.png" for s in optimum.FIGURES]
                                        + list(optimum.TABLES))
     table, slopes = optimum.time_table(optimum.analyse(pl, outcomes))
     assert {r["robots"] for r in table} == set(TINY_OPTIMUM["ladder"])

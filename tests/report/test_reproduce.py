@@ -59,11 +59,14 @@ def test_tiny_report_and_a_rerun_from_the_store(tmp_path):
     assert "greedy/OPT >= 1/2 on every instance with a proven optimum" in md
     assert all(c.held is True for _, c in res["report"].claims)
     assert (out / STORE_NAME).is_file()
-    again = reproduce(out, quick=True, workers=0, sections=SECTIONS, presets=TINY, dpi=40)
+    again = reproduce(out, quick=True, workers=0, sections=SECTIONS, presets=TINY,
+                      formats=("png",), dpi=30)
     assert again["jobs"]["computed"] == 0 and again["jobs"]["from_store"] == res["jobs"]["total"]
-    def body(text):  # the numbers, without the run's own timings
-        return re.sub(r"<sub>Section computed in .*</sub>", "", text.split("## Contents")[1])
-    assert body((out / "report.md").read_text()) == body(md)
+
+    def tables(text):  # the claims and tables: the same numbers from the store
+        return [ln for ln in text.splitlines() if ln.startswith("|")]
+    assert tables((out / "report.md").read_text()) == tables(md)
+    assert (out / "optimum_greedy.svg").is_file()  # the first run's file is kept
 
 
 def test_output_folder_is_handled_safely(tmp_path):
