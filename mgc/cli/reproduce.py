@@ -1,7 +1,7 @@
 """``mgc reproduce``: run every study and write the report.
 
     mgc reproduce [--quick] --out DIR [--workers N | --scheduler tcp://HOST:PORT] [--dpi D]
-                  [--store PATH.sqlite] [--no-progress]
+                  [--sections KEY,...] [--store PATH.sqlite] [--no-progress]
 
 Writes ``DIR/report.md`` and ``DIR/report.html`` (one self-contained page, figures embedded),
 the figures as PNG and SVG and the tables as CSV (see :mod:`mgc.report.reproduce`). The study
@@ -34,6 +34,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
                        help="run the jobs on this Dask distributed scheduler instead")
     parser.add_argument("--dpi", type=float, default=None, metavar="D",
                         help="resolution of the PNG figures (default 200)")
+    parser.add_argument("--sections", default=None, metavar="KEY,...",
+                        help="only these sections, comma-separated, of: optimum, adversarial, "
+                             "theory, sensing, simulation (default all)")
     parser.add_argument("--store", default=None, metavar="PATH.sqlite",
                         help="result store (default DIR/.mgc/reproduce.sqlite)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -44,9 +47,11 @@ def run(args: argparse.Namespace) -> int:
 
     from mgc.report.reproduce import reproduce
 
+    sections = None if args.sections is None else \
+        [s.strip() for s in args.sections.split(",") if s.strip()]
     res = reproduce(args.out, quick=args.quick, workers=args.workers, scheduler=args.scheduler,
                     dpi=args.dpi, store=args.store, progress=not args.no_progress,
-                    log=lambda text: print(text, file=sys.stderr, flush=True))
+                    sections=sections, log=lambda text: print(text, file=sys.stderr, flush=True))
     report = res["report"]
     claims = report.claims
     held = sum(1 for _, c in claims if c.held is True)

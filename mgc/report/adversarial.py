@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from mgc.report.document import Claim, Figure, Section, Table
-from mgc.report.optimum import LIBRARY, Entry, Plan, analyse
+from mgc.report.optimum import Entry, Plan, analyse, library_path
 
 __all__ = ["QUICK", "FULL", "COPIES", "plan", "rows_of", "claims", "worst_jobs", "worst_task",
            "worst_rows", "library_counterexamples", "search_available", "write_section",
@@ -88,9 +88,10 @@ def library_counterexamples() -> list[tuple[Entry, str, dict[str, Any]]]:
     import mgc
     from mgc.studies.comparison import load_solutions
 
-    folder = LIBRARY / "counterexamples"
-    sols = load_solutions(LIBRARY / "solutions.json")
-    doc = json.loads((LIBRARY / "solutions.json").read_text())
+    lib = library_path()
+    folder = lib / "counterexamples"
+    sols = load_solutions(lib / "solutions.json")
+    doc = json.loads((lib / "solutions.json").read_text())
     raw = {e["content_hash"]: e for e in doc["instances"]}
     objectives = {}
     for line in (folder / "commands.txt").read_text().splitlines():

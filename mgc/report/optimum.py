@@ -38,11 +38,28 @@ import numpy as np
 from mgc.report.document import Claim, Figure, Section, Table, fmt
 
 __all__ = ["QUICK", "FULL", "FAMILIES", "LIBRARY", "FRESH_SEED", "RATIO_TOL", "Entry", "Plan",
-           "plan", "analyse", "claims", "summary", "time_table", "write_section", "FIGURES",
+           "plan", "analyse", "library_path", "claims", "summary", "time_table", "write_section", "FIGURES",
            "TABLES", "optimum_of"]
 
-#: The instance library of this checkout.
+#: The instance library of this checkout (see :func:`library_path`).
 LIBRARY = Path(__file__).resolve().parents[2] / "instances"
+
+
+def library_path() -> Path:
+    """The instance library: ``$MGC_INSTANCES``, else ``instances/`` beside the package (a
+    clone, an editable install), else ``instances/`` in the current folder (a clone in which
+    mgc was installed with ``pip install .``); an error saying so when there is none."""
+    import os
+
+    from mgc.errors import InvalidArgumentError
+
+    env = os.environ.get("MGC_INSTANCES")
+    for folder in ([Path(env)] if env else []) + [LIBRARY, Path.cwd() / "instances"]:
+        if (folder / "solutions.json").is_file():
+            return folder
+    raise InvalidArgumentError("instances", env or str(LIBRARY),
+                               "the instance library (instances/solutions.json) was not found: "
+                               "run from a clone of mgc or set MGC_INSTANCES to its folder")
 
 #: Generated instances use seeds from here on (the library's use 0-9).
 FRESH_SEED = 1000
@@ -129,10 +146,11 @@ def _library(preset: Mapping[str, Any]) -> list[Entry]:
     import mgc
     from mgc.studies.comparison import load_solutions
 
-    sols = load_solutions(LIBRARY / "solutions.json")
     import json
 
-    doc = json.loads((LIBRARY / "solutions.json").read_text())
+    lib = library_path()
+    sols = load_solutions(lib / "solutions.json")
+    doc = json.loads((lib / "solutions.json").read_text())
     out = []
     for e in doc["instances"]:
         rec = e.get("optimum", {})
@@ -142,7 +160,7 @@ def _library(preset: Mapping[str, Any]) -> list[Entry]:
         nnz_cap = preset.get("library_max_nnz")
         if nnz_cap is not None and e["size"]["qualities"] > nnz_cap:
             continue
-        inst = mgc.load(LIBRARY / e["file"])
+        inst = mgc.load(lib / e["file"])
         group = e["file"].split("/")[0]
         out.append(Entry(f"library: {group}", f"instances/{e['file']}", inst,
                          sols.by_hash.get(inst.content_hash)))

@@ -39,9 +39,9 @@ __all__ = ["PRESETS", "SECTIONS", "reproduce", "section_files", "STORE_NAME"]
 #: What each preset runs (the study modules' own presets by name).
 PRESETS: dict[str, dict[str, Any]] = {
     "quick": {"optimum": "quick", "adversarial": "quick", "theory": "quick",
-              "sensing_quick": True, "simulation": "quick"},
+              "theory_ks": (3, 4, 5, 6, 8), "sensing_quick": True, "simulation": "quick"},
     "full": {"optimum": "full", "adversarial": "full", "theory": "full",
-             "sensing_quick": False, "simulation": "full"},
+             "theory_ks": (3, 4, 5, 6, 8), "sensing_quick": False, "simulation": "full"},
 }
 
 #: The sections, in the report's order: key -> title.
@@ -84,10 +84,9 @@ def _failed_section(key: str, title: str, exc: BaseException) -> Section:
 
 # ---------------------------------------------------------------------------- sections
 def _theory(out: Output, preset: str, rows: list[dict[str, Any]] | None,
-            formats: Sequence[str], dpi: float | None) -> Section:
+            formats: Sequence[str], dpi: float | None, ks: Sequence[int]) -> Section:
     from mgc.theory.study import write_theory_section
 
-    ks = (3, 4, 5, 6, 8)
     res = write_theory_section(out.path, preset=preset, formats=formats, dpi=dpi, ks=ks,
                                rows=rows)
     for name in res["figures"] + res["tables"]:
@@ -346,7 +345,8 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
                                                      dpi=dpi),
             "adversarial": lambda: adversarial.write_section(adv_plan, outcomes, out,
                                                              formats=formats, dpi=dpi),
-            "theory": lambda: _theory(out, preset["theory"], theory_rows(), formats, dpi),
+            "theory": lambda: _theory(out, preset["theory"], theory_rows(), formats, dpi,
+                                      preset["theory_ks"]),
             "sensing": lambda: _sensing(out, preset["sensing_quick"], sensing_result(),
                                         formats, dpi),
             "simulation": lambda: _simulation(out, preset["simulation"], st, workers,

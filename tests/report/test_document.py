@@ -12,7 +12,7 @@ from mgc.report.document import (MANIFEST, Claim, Figure, Output, Report, Sectio
                                  markdown_table, markdown_to_html, render_html,
                                  render_markdown)
 
-from ._html import check_page
+from ._checks import check_page
 
 
 def _report(tmp_path):

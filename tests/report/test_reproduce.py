@@ -3,8 +3,6 @@ claims are stated), a rerun answered from the store, a killed run resumed, safe 
 
 from __future__ import annotations
 
-import json
-import re
 import signal
 import sqlite3
 import subprocess
@@ -16,37 +14,14 @@ from pathlib import Path
 import pytest
 
 from mgc.errors import InvalidArgumentError
-from mgc.report.document import MANIFEST
 from mgc.report.reproduce import STORE_NAME, reproduce
 
-from ._html import check_page
+from ._checks import check_report_folder
 from .conftest import TINY_ADVERSARIAL, TINY_OPTIMUM
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = {"optimum": TINY_OPTIMUM, "adversarial": TINY_ADVERSARIAL}
 SECTIONS = ("optimum", "adversarial")
-
-
-def check_report_folder(folder: Path) -> tuple[str, str]:
-    """Every file report.md and report.html link exists; the page is self-contained; every
-    section states its claims. Returns (markdown, html)."""
-    md = (folder / "report.md").read_text()
-    page = (folder / "report.html").read_text()
-    links = re.findall(r"\]\(([^)#][^)]*)\)", md)
-    assert links
-    for link in links:
-        assert (folder / link).is_file(), f"report.md links a missing file {link}"
-    c = check_page(page)
-    assert c.problems == [], c.problems[:5]
-    for link in c.links:
-        assert (folder / link).is_file(), f"report.html links a missing file {link}"
-    assert set(c.links) >= {lk for lk in links if not lk.endswith(".png")}
-    assert re.search(r"\*\*\d+ of \d+ claims held\*\*", md)
-    for section in md.split("\n## ")[2:]:  # after the contents
-        assert "| claim | verdict | evidence |" in section, section[:80]
-    manifest = json.loads((folder / MANIFEST).read_text())
-    assert set(manifest["this_run"]) >= set(links) | {"report.md", "report.html"}
-    return md, page
 
 
 def test_tiny_report_and_a_rerun_from_the_store(tmp_path):

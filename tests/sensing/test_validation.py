@@ -87,3 +87,17 @@ def test_write_sensing_section(tmp_path, monkeypatch):
         V.write_sensing_section(tmp_path, formats=("bmp",))
     with pytest.raises(InvalidArgumentError, match="folder"):
         V.write_sensing_section(tmp_path / "missing")
+
+
+def test_write_sensing_section_from_a_stored_result(tmp_path, monkeypatch):
+    """The report's full run computes Section VII-A as a study job (section_vii_a_task, JSON)
+    and hands the result in: it is not computed again."""
+    import json
+
+    monkeypatch.setattr(V, "QUICK_SIZE", {"samples": 30, "fit_samples": 20,
+                                          "centroid_samples": 10, "sweep": (59, 100),
+                                          "map_grid": 3})
+    result = json.loads(json.dumps(V.section_vii_a_task({"quick": True})))
+    monkeypatch.setattr(V, "section_vii_a", lambda **kw: pytest.fail("computed again"))
+    out = V.write_sensing_section(tmp_path, formats=("png",), dpi=40, result=result)
+    assert out["result"] is result and len(out["tables"]) == 3

@@ -101,3 +101,24 @@ def test_write_theory_section(tmp_path, monkeypatch):
         S.write_theory_section(tmp_path, formats=("jpg",))
     with pytest.raises(InvalidArgumentError, match="preset"):
         S.write_theory_section(tmp_path, preset="medium")
+
+
+def test_write_theory_section_from_stored_rows(tmp_path, monkeypatch):
+    """The report's full run computes the rows as study jobs (tracker_task, JSON) and hands
+    them in: the same claims and tables as computing them here."""
+    tiny = {"alphas": (0.5,), "betas": (1.0, 2.0), "steps": 30, "dp_max_steps": 64,
+            "control_factors": (4, 8)}
+    monkeypatch.setattr(S, "QUICK", tiny)
+    params = S.tracker_jobs_params("quick")
+    assert [(p["alpha"], p["beta"]) for p in params] == [(0.5, 1.0), (0.5, 2.0)]
+    rows = [S.tracker_task(p) for p in params]
+    json.dumps(rows, allow_nan=False)
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = S.write_theory_section(tmp_path / "a", formats=("png",), dpi=40, ks=(3,))
+    b = S.write_theory_section(tmp_path / "b", formats=("png",), dpi=40, ks=(3,), rows=rows)
+    assert a["claims"] == b["claims"] and a["markdown"] == b["markdown"]
+    assert (tmp_path / "a" / "theory_trackers.csv").read_text() == \
+        (tmp_path / "b" / "theory_trackers.csv").read_text()
+    with pytest.raises(InvalidArgumentError, match="rows"):
+        S.write_theory_section(tmp_path / "b", formats=("png",), ks=(3,), rows=rows[:1])

@@ -1,9 +1,13 @@
-"""A strict check that an HTML page is well formed and loads nothing from elsewhere."""
+"""Checks of a report: the HTML page is well formed and loads nothing from elsewhere, every
+file the report links exists, every section states its claims. (No relative imports: the
+README test loads this file by path.)"""
 
 from __future__ import annotations
 
+import json
 import re
 from html.parser import HTMLParser
+from pathlib import Path
 
 VOID = {"meta", "img", "br", "hr", "link", "input", "source", "wbr", "area", "base", "col"}
 
@@ -57,3 +61,27 @@ def check_page(text: str) -> _Checker:
     if "url(" in text:
         c.problems.append("a CSS url(...)")
     return c
+
+
+def check_report_folder(folder: Path) -> tuple[str, str]:
+    """Every file report.md and report.html link exists; the page is self-contained; every
+    section states its claims. Returns (markdown, html)."""
+    md = (folder / "report.md").read_text()
+    page = (folder / "report.html").read_text()
+    links = re.findall(r"\]\(([^)#][^)]*)\)", md)
+    assert links
+    for link in links:
+        assert (folder / link).is_file(), f"report.md links a missing file {link}"
+    c = check_page(page)
+    assert c.problems == [], c.problems[:5]
+    for link in c.links:
+        assert (folder / link).is_file(), f"report.html links a missing file {link}"
+    assert set(c.links) >= {lk for lk in links if not lk.endswith(".png")}
+    assert re.search(r"\*\*\d+ of \d+ claims held\*\*", md)
+    for section in md.split("\n## ")[2:]:  # after the contents
+        assert "| claim | verdict | evidence |" in section, section[:80]
+    from mgc.report.document import MANIFEST
+
+    manifest = json.loads((folder / MANIFEST).read_text())
+    assert set(manifest["this_run"]) >= set(links) | {"report.md", "report.html"}
+    return md, page
