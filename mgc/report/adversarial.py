@@ -7,21 +7,15 @@
   with the closed form the generator records.
 * **The LP-gap family** (``lp_gap``): OPT / LP against ``k`` with ``1 - (1 - 1/k)^k`` and
   ``1 - 1/e``.
-* **The worst counterexamples**: when :mod:`mgc.search` (the exact adversary, ``mgc worst``)
-  is installed, its table on small sizes, one study job per (size, method) cell
-  (:func:`worst_task`); otherwise the shrunk counterexamples of the library
-  (``instances/counterexamples/``), each solved again here and compared with the value the
-  library recorded.
+* **The worst counterexamples**: the table of :mod:`mgc.search`'s exact adversary
+  (``mgc worst``) on small sizes, one study job per (size, method) cell (:func:`worst_task`).
 
 Every instance is solved through the same jobs and rows as :mod:`mgc.report.optimum`.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import json
 import math
-import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -29,11 +23,10 @@ from typing import Any
 import numpy as np
 
 from mgc.report.document import Claim, Figure, Section, Table
-from mgc.report.optimum import Entry, Plan, analyse, library_path
+from mgc.report.optimum import Entry, Plan, analyse
 
 __all__ = ["QUICK", "FULL", "COPIES", "plan", "rows_of", "claims", "worst_jobs", "worst_task",
-           "worst_rows", "library_counterexamples", "search_available", "write_section",
-           "FIGURES", "TABLES"]
+           "worst_rows", "write_section", "FIGURES", "TABLES"]
 
 #: Gadgets in the shuffled many-robot variant of each trap.
 COPIES = 10
@@ -56,14 +49,6 @@ FIGURES = ("adversarial_traps", "adversarial_lp_gap")
 TABLES = ("adversarial_rows.csv", "adversarial_worst.csv")
 
 
-def search_available() -> bool:
-    """Whether :mod:`mgc.search` (with its exact adversary's table) is installed."""
-    try:
-        return importlib.util.find_spec("mgc.search.worst") is not None
-    except ImportError:
-        return False
-
-
 def _solve_jobs(entry: Entry, methods: Sequence[str], preset: Mapping[str, Any]) -> list[Any]:
     import mgc
     from mgc.solvers import method_info
@@ -78,32 +63,6 @@ def _solve_jobs(entry: Entry, methods: Sequence[str], preset: Mapping[str, Any])
                        time_limit=preset["time_limit"] if info.takes_time_limit else None,
                        version=f"{mgc.__version__}+{m}.{info.version}",
                        labels={"file": entry.label, "set": entry.set}))
-    return out
-
-
-def library_counterexamples() -> list[tuple[Entry, str, dict[str, Any]]]:
-    """``(entry, objective, recorded)`` for each file of ``instances/counterexamples`` (the objective,
-    ``greedy/opt`` or ``opt/lp``, read from the command that wrote it) and the library's
-    record of it in ``solutions.json``."""
-    import mgc
-    from mgc.studies.comparison import load_solutions
-
-    lib = library_path()
-    folder = lib / "counterexamples"
-    sols = load_solutions(lib / "solutions.json")
-    doc = json.loads((lib / "solutions.json").read_text())
-    raw = {e["content_hash"]: e for e in doc["instances"]}
-    objectives = {}
-    for line in (folder / "commands.txt").read_text().splitlines():
-        m = re.search(r"--objective (\S+).* -o \S*?([^/\s]+\.json)", line)
-        if m and not line.lstrip().startswith("#"):
-            objectives[m.group(2)] = m.group(1)
-    out = []
-    for name in sorted(objectives):
-        inst = mgc.load(folder / name)
-        entry = Entry("counterexamples (library)", f"instances/counterexamples/{name}", inst,
-                      sols.by_hash.get(inst.content_hash))
-        out.append((entry, objectives[name], raw.get(inst.content_hash, {})))
     return out
 
 
@@ -132,9 +91,6 @@ def plan(preset: Mapping[str, Any] | str = "quick") -> Plan:
     for k in p["lp_gap_k"]:
         entries.append(Entry("lp-gap", f"mgc generate lp-gap --k {k}",
                              generate("lp-gap", k=k, seed=0)))
-    if not search_available():
-        for entry, _, _ in library_counterexamples():
-            entries.append(entry)
     pl = Plan(p, entries)
     pl.jobs = [_solve_jobs(e, METHODS, p) for e in entries]
     return pl
@@ -194,53 +150,26 @@ def worst_task(params: Mapping[str, Any]) -> dict[str, Any]:
 
 def worst_rows(pl: Plan, rows: Sequence[Mapping[str, Any]], outcomes: Mapping[str, Any],
                preset: Mapping[str, Any]) -> tuple[list[dict[str, Any]], str]:
-    """The worst-counterexample table and where it comes from."""
-    from mgc.solvers.registry import lp_factor
-
-    if search_available():
-        out = []
-        for j in worst_jobs(preset):
-            o = outcomes.get(j.key)
-            if o is None or not o.ok:
-                out.append({"size": j.labels["file"], "objective": j.input["method"],
-                            "worst ratio": None, "status": f"error: {o.error if o else 'not run'}"})
-                continue
-            r = o.record
-            out.append({"size": "x".join(map(str, r["sizes"])), "objective": r["objective"],
-                        "worst ratio": r["ratio"], "infimum": r["infimum"],
-                        "attained": r["attained"], "status": r["status"],
-                        "guarantee": r["guarantee"],
-                        "held": None if r["guarantee"] is None else
-                        bool(r["infimum"] >= r["guarantee"] * (1 - 1e-9)),
-                        "instance": "x".join(map(str, r["instance_sizes"] or [])) or None,
-                        "violation": r["violation"]})
-        return out, ("the exact adversary of mgc.search (mgc worst), budget "
-                     f"{preset['worst_solves']} LP solves a cell")
+    """The worst-counterexample table (from the outcomes of :func:`worst_jobs`) and where it
+    comes from."""
     out = []
-    by_inst: dict[str, dict[str, Mapping[str, Any]]] = {}
-    for r in rows:
-        by_inst.setdefault(r["instance"], {})[r["method"]] = r
-    for entry, objective, raw in library_counterexamples():
-        rs = by_inst.get(entry.label, {})
-        inst = entry.instance
-        k = inst.n_robots
-        if objective.startswith("greedy"):
-            measured = rs.get("greedy", {}).get("ratio")
-            recorded = (raw.get("greedy", {}).get("value", math.nan)
-                        / raw.get("optimum", {}).get("value", math.nan)) if raw else None
-            g = 0.5
-        else:
-            measured = rs.get("lp", {}).get("ratio")
-            recorded = (raw.get("optimum", {}).get("value", math.nan)
-                        / raw.get("lp", {}).get("value", math.nan)) if raw else None
-            g = lp_factor(k)
-        out.append({"size": f"{k}x{int(inst.trajectory_counts.max())}x{inst.n_targets}",
-                    "objective": objective, "instance": entry.label,
-                    "worst ratio": measured, "recorded": recorded, "guarantee": g,
-                    "held": None if measured is None else bool(measured >= g * (1 - 1e-9)),
-                    "status": "found by mgc search (sampling): an upper bound on the worst"})
-    return out, ("the shrunk counterexamples of the library (instances/counterexamples/, "
-                 "found by mgc search), solved again in this run")
+    for j in worst_jobs(preset):
+        o = outcomes.get(j.key)
+        if o is None or not o.ok:
+            out.append({"size": j.labels["file"], "objective": j.input["method"],
+                        "worst ratio": None, "status": f"error: {o.error if o else 'not run'}"})
+            continue
+        r = o.record
+        out.append({"size": "x".join(map(str, r["sizes"])), "objective": r["objective"],
+                    "worst ratio": r["ratio"], "infimum": r["infimum"],
+                    "attained": r["attained"], "status": r["status"],
+                    "guarantee": r["guarantee"],
+                    "held": None if r["guarantee"] is None else
+                    bool(r["infimum"] >= r["guarantee"] * (1 - 1e-9)),
+                    "instance": "x".join(map(str, r["instance_sizes"] or [])) or None,
+                    "violation": r["violation"]})
+    return out, ("the exact adversary of mgc.search (mgc worst), budget "
+                 f"{preset['worst_solves']} LP solves a cell")
 
 
 # ---------------------------------------------------------------------------- claims

@@ -4,8 +4,8 @@ Every built-in method (:func:`mgc.solvers.methods`) solves three sets of instanc
 of the study runner (:mod:`mgc.studies`, task :func:`mgc.report.tasks.solve`: warmed up, so
 ``seconds`` is the solve and not an import or a compilation):
 
-* **the library** (``instances/``, :data:`LIBRARY`), whose proven optima are recorded in
-  ``instances/solutions.json`` (matched by content hash);
+* **the library** (``instances/``, found by :func:`mgc.library.library_path`), whose proven
+  optima are recorded in ``instances/solutions.json`` (matched by content hash);
 * **fresh generated sets**: :data:`FAMILIES` (random uniform, unweighted and integer
   qualities, the paper's geometric setting, clustered and dense) on seeds the library does
   not use (from :data:`FRESH_SEED`);
@@ -37,29 +37,9 @@ import numpy as np
 
 from mgc.report.document import Claim, Figure, Section, Table, fmt
 
-__all__ = ["QUICK", "FULL", "FAMILIES", "LIBRARY", "FRESH_SEED", "RATIO_TOL", "Entry", "Plan",
-           "plan", "analyse", "library_path", "claims", "summary", "time_table", "write_section", "FIGURES",
-           "TABLES", "optimum_of"]
-
-#: The instance library of this checkout (see :func:`library_path`).
-LIBRARY = Path(__file__).resolve().parents[2] / "instances"
-
-
-def library_path() -> Path:
-    """The instance library: ``$MGC_INSTANCES``, else ``instances/`` beside the package (a
-    clone, an editable install), else ``instances/`` in the current folder (a clone in which
-    mgc was installed with ``pip install .``); an error saying so when there is none."""
-    import os
-
-    from mgc.errors import InvalidArgumentError
-
-    env = os.environ.get("MGC_INSTANCES")
-    for folder in ([Path(env)] if env else []) + [LIBRARY, Path.cwd() / "instances"]:
-        if (folder / "solutions.json").is_file():
-            return folder
-    raise InvalidArgumentError("instances", env or str(LIBRARY),
-                               "the instance library (instances/solutions.json) was not found: "
-                               "run from a clone of mgc or set MGC_INSTANCES to its folder")
+__all__ = ["QUICK", "FULL", "FAMILIES", "FRESH_SEED", "RATIO_TOL", "Entry", "Plan", "plan",
+           "analyse", "claims", "summary", "time_table", "write_section", "FIGURES", "TABLES",
+           "optimum_of"]
 
 #: Generated instances use seeds from here on (the library's use 0-9).
 FRESH_SEED = 1000
@@ -147,6 +127,8 @@ def _library(preset: Mapping[str, Any]) -> list[Entry]:
     from mgc.studies.comparison import load_solutions
 
     import json
+
+    from mgc.library import library_path
 
     lib = library_path()
     sols = load_solutions(lib / "solutions.json")

@@ -294,8 +294,7 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
     sensing_jobs = [Job("mgc.sensing.validation:section_vii_a_task",
                         {"quick": preset["sensing_quick"]}, labels={"file": "section VII-A"})
                     ] if "sensing" in chosen else []
-    worst = (adversarial.worst_jobs(adv_plan.preset)
-             if adv_plan is not None and adversarial.search_available() else [])
+    worst = adversarial.worst_jobs(adv_plan.preset) if adv_plan is not None else []
     # The slow jobs first, so that the many small solves fill the workers around them.
     jobs = [*theory_jobs, *sensing_jobs, *worst,
             *(opt_plan.all_jobs if opt_plan else []), *(adv_plan.all_jobs if adv_plan else [])]

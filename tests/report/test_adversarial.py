@@ -1,5 +1,5 @@
 """The adversarial curves on tiny parameters: measured ratios equal the closed forms, the
-worst-counterexample table (the library's, or mgc.search's when installed)."""
+worst-counterexample table of mgc.search's exact adversary."""
 
 from __future__ import annotations
 
@@ -15,9 +15,7 @@ from .conftest import TINY_ADVERSARIAL
 @pytest.fixture(scope="module")
 def tiny():
     pl = adversarial.plan(TINY_ADVERSARIAL)
-    jobs = pl.all_jobs
-    if adversarial.search_available():
-        jobs += adversarial.worst_jobs(pl.preset)
+    jobs = pl.all_jobs + adversarial.worst_jobs(pl.preset)
     with Store(":memory:") as store:
         rep = run_jobs(jobs, store=store, workers=0)
     return pl, {o.job.key: o for o in rep.outcomes}
@@ -49,15 +47,14 @@ def test_claims_hold_and_can_fail(tiny):
     assert adversarial.claims(bad, worst, source)[0].held is False
 
 
-def test_library_counterexamples_are_read_with_their_objective():
-    found = adversarial.library_counterexamples()
-    assert {obj for _, obj, _ in found} == {"greedy/opt", "opt/lp"}
-    assert all(rec.get("optimum", {}).get("tag") == "opt" for _, _, rec in found)
-
-
 def test_write_section(tiny, tmp_path):
     pl, outcomes = tiny
     sec = adversarial.write_section(pl, outcomes, Output(tmp_path), formats=("svg",), dpi=60)
     assert sorted(sec.files) == sorted([f"{s}.svg" for s in adversarial.FIGURES]
                                        + list(adversarial.TABLES))
-    assert all((tmp_path / f).stat().st_size > 200 for f in sec.files)
+    assert all((tmp_path / f).stat().st_size > 200 for f in sec.files
+               if f != "adversarial_worst.csv")
+    worst = (tmp_path / "adversarial_worst.csv").read_text().splitlines()
+    assert len(worst) == 1 + len(TINY_ADVERSARIAL["worst_sizes"]) * len(
+        TINY_ADVERSARIAL["worst_methods"])
+    assert worst[1].startswith("2x2x2,greedy/opt,0.5,")  # the exact adversary's worst: 1/2
