@@ -593,7 +593,10 @@ def plot_time(rows, path, *, dpi=None):
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_title(title)
-            plotting.legend(ax, loc="upper left", fontsize=5.5)
+        lo, hi = a.get_ylim()  # shared: headroom above the data for the legends
+        a.set_ylim(lo, lo * (hi / lo) ** 1.5)
+        for ax in (a, b):
+            plotting.legend(ax, loc="upper left", fontsize=5.5, ncol=2)
         plotting.axis_labels(a, "stored qualities (count)", "solve time (s)")
         plotting.axis_labels(b, "stored qualities (count)", None)
     return Path(path)

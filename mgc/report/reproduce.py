@@ -185,8 +185,16 @@ def _sensing(out: Output, quick: bool, result: dict[str, Any] | None, formats: S
         "pose and pixel errors (Fig. 1(c)), and the Section VII-A validation stated honestly: "
         "the paper gives no field of view, so the model is run at the camera its footprint "
         "implies and the field of view needed to match 0.46 m^2 is reported as a fit.",
-        f"Fig. 1(c) map: {', '.join(f'{k} {v}' for k, v in list(s.items())[:4])}."
-        if isinstance(s, dict) else "",
+        f"Fig. 1(c) map: the uncertainty-region area ranges from {s['min_area_m2']:.3g} to "
+        f"{s['max_area_m2']:.3g} m^2 (mean {s['mean_area_m2']:.3g} m^2) over the "
+        f"{s['points_in_view']} grid points in view.",
+        f"The centroid-error gap: at the footprint camera the model's mean centroid error is "
+        f"{err:.3f} m against the paper's {PAPER['mean_centroid_error_m']} m, and "
+        f"{cen['corners']:.3f} m with every error at its stated bound, so the stated bounds "
+        "cannot explain it. Likely causes: true errors well beyond the stated bounds (the "
+        "factor each source would need alone is in the last claim), or error sources the "
+        "model leaves out (the paper does not say how the balls were detected in the image, "
+        "nor give its camera).",
         f"{'Quick' if quick else 'Full'} size: {r['samples']} targets a case.",
     ]
     figs = [Figure("sensing_fig1c", "Fig. 1(c): area of the uncertainty region over the image.",
