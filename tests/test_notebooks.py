@@ -1,32 +1,65 @@
-"""Every notebook's code cells run, in order, in a fresh namespace (notebooks nothing runs rot).
-
-No Jupyter kernel is needed: the cells are plain Python, executed with ``exec``.
-"""
+"""The notebooks: each opens with the question it answers, is committed with its outputs (figures
+a reader sees without running it) under 1 MB, and runs end to end through a real Jupyter kernel
+(nbclient with ipykernel) in its quick mode (``MGC_NOTEBOOK_QUICK=1``), failing on any cell
+error and writing nothing into the folder it runs in."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pytest
 
-NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
+nbformat = pytest.importorskip("nbformat")  # the test extras; a clear skip without them
+nbclient = pytest.importorskip("nbclient")
+
+FOLDER = Path(__file__).resolve().parents[1] / "notebooks"
+NOTEBOOKS = sorted(FOLDER.glob("*.ipynb"))
+#: The topics issue 10 asks for, by file.
+TOPICS = {"greedy_vs_optimum", "adversarial_search", "theorem1", "sensing_and_simulation"}
+MAX_BYTES = 1_000_000
+#: Seconds a notebook may take in quick mode (each takes 5-15 s on the 2-core machine).
+TIMEOUT = 240
 
 
-def test_there_are_notebooks():
-    assert NOTEBOOKS
+def test_the_four_notebooks_are_there():
+    assert {p.stem for p in NOTEBOOKS} >= TOPICS
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
-def test_notebook_runs(path, tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    doc = json.loads(path.read_text())
-    assert doc["nbformat"] == 4
-    namespace: dict = {"__name__": "__notebook__"}
-    for i, cell in enumerate(doc["cells"]):
-        if cell["cell_type"] == "code":
-            exec(compile("".join(cell["source"]), f"{path.name}[cell {i}]", "exec"), namespace)
-    import matplotlib.pyplot as plt
+def test_notebook_is_committed_with_its_outputs(path):
+    assert path.stat().st_size < MAX_BYTES
+    nb = nbformat.read(path, as_version=4)
+    first = nb.cells[0]
+    assert first.cell_type == "markdown" and "**Question**" in first.source
+    assert "full mode" in first.source and "MGC_NOTEBOOK_QUICK=1" in first.source
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    assert all(c.execution_count is not None for c in code), "every code cell was run"
+    outputs = [o for c in code for o in c.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    assert any("image/png" in o.get("data", {}) for o in outputs), "a figure a reader sees"
+    assert any("full mode" in o.get("text", "") for o in outputs), "saved from a full run"
+    assert "plt.subplots" not in "".join(c.source for c in code), "figures go through mgc.plotting"
 
-    plt.close("all")
-    assert list(tmp_path.glob("*.png")), "the notebook saves its figure"
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebook_runs_in_a_jupyter_kernel(path, tmp_path, monkeypatch):
+    monkeypatch.setenv("MGC_NOTEBOOK_QUICK", "1")
+    monkeypatch.setenv("JUPYTER_PLATFORM_DIRS", "1")  # jupyter_core's future default, no warning
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    monkeypatch.setenv("TMPDIR", str(scratch))  # the kernel's temporary files
+    work = tmp_path / "work"
+    work.mkdir()
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = []
+    client = nbclient.NotebookClient(nb, timeout=TIMEOUT, kernel_name="python3",
+                                     resources={"metadata": {"path": str(work)}})
+    client.execute()  # raises CellExecutionError on the first failing cell
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
+    assert any("quick mode" in o.get("text", "") for o in outputs)
+    assert any("image/png" in o.get("data", {}) for o in outputs)
+    assert list(work.iterdir()) == [], "the notebook wrote into its working folder"
+    assert list(scratch.glob("mgc-notebook-*")) == [], "its figures' temporary folders are removed"

@@ -44,7 +44,7 @@ from mgc.validation import check_float, check_int, check_positive
 __all__ = ["QUICK", "FULL", "construction_table", "escape_bound", "tracker_row",
            "tracker_study", "TrackerStudy", "plot_construction", "plot_tracker_study",
            "plot_convergence", "write_theory_section", "tracker_task", "tracker_jobs_params",
-           "tracker_study_params", "json_row"]
+           "tracker_study_params", "json_row", "row_traces"]
 
 #: Parameters of a quick run (the report's ``--quick``).
 QUICK: dict[str, Any] = {"alphas": (0.25, 0.5), "betas": (0.5, 1.0), "steps": 200,
@@ -486,6 +486,20 @@ def json_row(row: dict[str, Any]) -> dict[str, Any]:
     return json.loads(json.dumps({k: v for k, v in row.items() if not k.startswith("_")}))
 
 
+def row_traces(row: dict[str, Any]) -> tuple[list[Trace], list[Trace]]:
+    """The traces of a :func:`tracker_row` run with ``keep_traces=True``, as
+    :func:`~mgc.theory.line_world.plot_traces` takes them: the greedy trackers and the
+    offline optimum under the construction, and the same in the control run (empty without
+    one)."""
+    tr = row["_traces"]
+    construction = [tr[("construction", n)] for n in GREEDY]
+    construction.append(tr[("construction", "offline")].final.trace)
+    control = [tr[("control", n)] for n in GREEDY if ("control", n) in tr]
+    if ("control", "offline") in tr:
+        control.append(tr[("control", "offline")].final.trace)
+    return construction, control
+
+
 def write_theory_section(out_dir: str | Path, *, preset: str = "quick",
                          formats: Sequence[str] = ("png", "svg"), dpi: float | None = None,
                          ks: Sequence[int] = (3, 4, 5, 6, 8), progress: bool = False,
@@ -528,12 +542,8 @@ def write_theory_section(out_dir: str | Path, *, preset: str = "quick",
     tr = row["_traces"]
     inst = construct(row["alpha"], row["beta"])
     figures: list[str] = []
+    construction, control = row_traces(row)
     for fmt in formats:
-        construction = [tr[("construction", n)] for n in GREEDY]
-        construction.append(tr[("construction", "offline")].final.trace)
-        control = [tr[("control", n)] for n in GREEDY if ("control", n) in tr]
-        if ("control", "offline") in tr:
-            control.append(tr[("control", "offline")].final.trace)
         convs = {r"construction": tr[("construction", "offline")]}
         if ("control", "offline") in tr:
             convs[f"control, {row['control_factor']:g}x speed"] = tr[("control", "offline")]
