@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
@@ -25,14 +28,29 @@ def test_quick_start_has_exactly_two_commands_and_ci_runs_the_test_one():
     assert "ci:test-command" in (ROOT / ".ci" / "run").read_text()
 
 
-def test_main_job_runs_from_the_clone():
+@pytest.mark.slow
+def test_main_job_runs_from_the_clone(tmp_path):
+    """The README's main job, run from the clone as it says; its ``--out`` folder is
+    redirected to a temporary one so that the clone stays clean."""
     main = _block_after("<!-- ci:main-command -->")
     job = main.split("&&")[-1].strip()           # the mgc command itself, installed already
     args = job.split()[1:]
-    p = subprocess.run([sys.executable, "-m", "mgc", *args], cwd=ROOT, capture_output=True,
-                       text=True, timeout=300)
-    assert p.returncode == 0, p.stderr
-    assert "optimal" in p.stdout
+    assert args[:2] == ["reproduce", "--quick"] and args[args.index("--out") + 1] == "report"
+    out = tmp_path / "report"
+    args[args.index("--out") + 1] = str(out)
+    p = subprocess.run([sys.executable, "-m", "mgc", *args, "--no-progress"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert "claims held" in p.stdout
+    spec = importlib.util.spec_from_file_location(
+        "report_checks", ROOT / "tests" / "report" / "_checks.py")
+    checks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(checks)
+    md, _ = checks.check_report_folder(out)
+    for title in ("Greedy against the optimum", "Adversarial instances", "Theorem 1",
+                  "Sensing", "Simulation"):
+        assert f"\n## {title}" in md
+    assert "failed" not in p.stderr
 
 
 def test_python_example_runs(tmp_path, monkeypatch):
