@@ -67,27 +67,20 @@ def _solve_jobs(entry: Entry, methods: Sequence[str], preset: Mapping[str, Any])
 
 
 def plan(preset: Mapping[str, Any] | str = "quick") -> Plan:
-    """The trap, LP-gap and (library) counterexample instances and their solve jobs."""
+    """The trap and LP-gap instances and their solve jobs."""
     from mgc.generators import generate
 
     p = dict({"quick": QUICK, "full": FULL}[preset] if isinstance(preset, str) else preset)
     entries = []
-    for eps in p["eps"]:
-        entries.append(Entry("weighted trap", f"mgc generate weighted-trap --eps {eps:g}",
-                             generate("weighted-trap", eps=eps, seed=0)))
-        entries.append(Entry("weighted trap, shuffled copies",
-                             f"mgc generate weighted-trap --eps {eps:g} --robots {2 * COPIES} "
-                             "--shuffle --seed 0",
-                             generate("weighted-trap", eps=eps, robots=2 * COPIES,
-                                      shuffle=True, seed=0)))
-    for n in p["n"]:
-        entries.append(Entry("unweighted trap", f"mgc generate unweighted-trap --n {n}",
-                             generate("unweighted-trap", n=n, seed=0)))
-        entries.append(Entry("unweighted trap, shuffled copies",
-                             f"mgc generate unweighted-trap --n {n} --robots {2 * COPIES} "
-                             "--shuffle --seed 0",
-                             generate("unweighted-trap", n=n, robots=2 * COPIES, shuffle=True,
-                                      seed=0)))
+    for kind, key in (("weighted-trap", "eps"), ("unweighted-trap", "n")):
+        family = kind.replace("-", " ")
+        for value in p[key]:
+            cmd = f"mgc generate {kind} --{key} {value:g}"
+            entries.append(Entry(family, cmd, generate(kind, **{key: value}, seed=0)))
+            entries.append(Entry(f"{family}, shuffled copies",
+                                 f"{cmd} --robots {2 * COPIES} --shuffle --seed 0",
+                                 generate(kind, **{key: value}, robots=2 * COPIES,
+                                          shuffle=True, seed=0)))
     for k in p["lp_gap_k"]:
         entries.append(Entry("lp-gap", f"mgc generate lp-gap --k {k}",
                              generate("lp-gap", k=k, seed=0)))
