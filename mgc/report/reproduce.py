@@ -258,7 +258,7 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
 
     ``sections`` (keys of :data:`SECTIONS`) runs only those; ``presets`` overrides entries of
     the preset (``{"optimum": {...}}``: a study module's preset dict): both are for small
-    runs such as the tests', the command line always runs everything.
+    runs such as the tests' (the command line has ``--sections``, not ``presets``).
 
     Returns ``{"report": Report, "files": [...], "seconds", "failed_sections",
     "job_errors", "timings", "jobs": {"computed", "from_store", "total"}}``.
