@@ -21,7 +21,7 @@ HELP = ("run every study (greedy vs the optimum, adversarial, Theorem 1, sensing
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true",
-                        help="small presets (95-112 s measured on 2 cores) instead of the "
+                        help="small presets (91-112 s measured on 2 cores) instead of the "
                              "full studies (the default; far longer)")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="output folder (created if missing; only files an earlier report "
