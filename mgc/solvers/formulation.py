@@ -45,9 +45,9 @@ import scipy.sparse as sp
 from mgc._csr import concat_ranges
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
-from mgc.objective import coverage
+from mgc.objective import coverage_of_candidates
 
-__all__ = ["Formulation", "build", "cost_scale", "KINDS"]
+__all__ = ["Formulation", "build", "cost_scale", "model_nonzeros", "KINDS"]
 
 KINDS = ("assignment", "threshold")
 
@@ -94,9 +94,15 @@ class Formulation:
 
     def point_from(self, instance: Instance, assignment: np.ndarray) -> np.ndarray:
         """The feasible model point (s, aux) of a full assignment, for a MIP start."""
+        return self.point_of_candidates(instance, instance.candidates_of(assignment))
+
+    def point_of_candidates(self, instance: Instance, chosen: np.ndarray) -> np.ndarray:
+        """The model point with s = 1 on the candidate rows ``chosen`` and every auxiliary
+        variable at its best value (feasible when ``chosen`` meets the robot rows)."""
         v = np.zeros(self.n_vars)
-        chosen = instance.candidates_of(assignment)
+        chosen = np.asarray(chosen, dtype=np.int64)
         v[chosen] = 1.0
+        cov = coverage_of_candidates(instance, chosen)
         if self.kind == "assignment":
             # y = 1 on the best chosen candidate of each shared target (first one on ties).
             entries = self.aux_entry
@@ -104,7 +110,6 @@ class Formulation:
                 row = instance.entry_candidate[entries]
                 is_chosen = np.zeros(instance.n_candidates, dtype=bool)
                 is_chosen[chosen] = True
-                cov = coverage(instance, assignment)
                 t = instance.indices[entries]
                 ok = is_chosen[row] & (instance.data[entries] >= cov[t])
                 first = np.zeros(instance.n_targets, dtype=bool)
@@ -113,7 +118,6 @@ class Formulation:
                         first[t[k]] = True
                         v[self.n_s + k] = 1.0
         else:
-            cov = coverage(instance, assignment)
             v[self.n_s:] = (cov[self.aux_entry] >= self.aux_level).astype(np.float64)
         return v
 
@@ -125,19 +129,67 @@ def _shared_mask(instance: Instance) -> np.ndarray:
     return shared_target[instance.indices] & (instance.data > 0), shared_target
 
 
+def _shared(instance: Instance, multiplicity: np.ndarray | None):
+    """``(shared entry mask, shared target mask, robot row right-hand sides)``; with a
+    ``multiplicity``, a target seen by one robot of multiplicity >= 2 is shared too."""
+    shared_entry, shared_target = _shared_mask(instance)
+    k = instance.n_robots
+    if multiplicity is None:
+        return shared_entry, shared_target, np.ones(k)
+    rhs = np.asarray(multiplicity, dtype=np.float64)
+    if rhs.shape != (k,) or np.any(rhs < 1) or np.any(rhs != np.round(rhs)):
+        raise InvalidArgumentError("multiplicity", multiplicity,
+                                   f"must be {k} integers >= 1 (one per robot)")
+    targets, robots, _ = instance.target_robot_pairs
+    multi = np.zeros(instance.n_targets, dtype=bool)
+    multi[targets[rhs[robots] >= 2]] = True
+    shared_target = shared_target | multi
+    return shared_target[instance.indices] & (instance.data > 0), shared_target, rhs
+
+
+def model_nonzeros(instance: Instance, kind: str, *, multiplicity: np.ndarray | None = None) -> int:
+    """The number of nonzeros of ``build(instance, kind, multiplicity=...).A``, without
+    building it: ``m + 3 e`` for the assignment formulation (e shared entries), ``m + L +
+    sum_e (levels of e's target at or below q_e)`` for the threshold one (L levels)."""
+    entry, _, _ = _shared(instance, multiplicity)
+    n_s = instance.n_candidates
+    e = np.flatnonzero(entry)
+    if kind == "assignment":
+        return int(n_s + 3 * e.size)
+    t, q = instance.indices[e], instance.data[e]
+    order = np.lexsort((-q, t))
+    t, q = t[order], q[order]
+    new = np.ones(t.size, dtype=bool)
+    new[1:] = (t[1:] != t[:-1]) | (q[1:] != q[:-1])
+    start = np.ones(t.size, dtype=bool)
+    start[1:] = t[1:] != t[:-1]
+    level = np.cumsum(new)                      # global level number of each entry
+    first_level = np.maximum.accumulate(np.where(start, level, 0))
+    rank = level - first_level                  # 0 = the target's highest level
+    per_target = np.bincount(t, weights=new, minlength=instance.n_targets)
+    below = per_target[t] - rank                # levels at or below q_e
+    return int(n_s + new.sum() + below.sum())
+
+
 def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assignment", *,
-          reduce: bool = True) -> Formulation:
+          reduce: bool = True, multiplicity: np.ndarray | None = None) -> Formulation:
     """Build the formulation ``kind`` of ``instance`` (see the module docstring).
 
     ``reduce=False`` skips the single-robot-target reduction (every target with a positive
     quality gets its variables and rows): the plain textbook model, kept as a baseline.
+
+    ``multiplicity`` (one integer >= 1 per robot) makes robot j choose that many distinct
+    candidates (``sum_{c of j} s_c = multiplicity[j]``, s binary): the aggregated model of
+    interchangeable robots (:class:`mgc.solvers.reductions.Aggregation`; with one robot of
+    multiplicity p it is the maximal covering location model). A target seen by one robot of
+    multiplicity >= 2 then needs its variables too (its value is a max, not a sum).
     """
     if kind not in KINDS:
         raise InvalidArgumentError("formulation", kind, f"must be one of {', '.join(KINDS)}")
     k, n_s = instance.n_robots, instance.n_candidates
     t_of, q = instance.indices, instance.data
     row_of = instance.entry_candidate
-    shared_entry, shared_target = _shared_mask(instance)
+    shared_entry, shared_target, rhs = _shared(instance, multiplicity)
     if not reduce:
         shared_entry = instance.data > 0
         shared_target = np.zeros(instance.n_targets, dtype=bool)
@@ -161,8 +213,8 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
         r_cols += [y, row_of[entries], y]
         r_vals += [np.ones(n_aux), -np.ones(n_aux), np.ones(n_aux)]
         n_rows = k + n_aux + shared_targets.size
-        row_lower = np.concatenate([np.ones(k), np.full(n_aux + shared_targets.size, -np.inf)])
-        row_upper = np.concatenate([np.ones(k), np.zeros(n_aux), np.ones(shared_targets.size)])
+        row_lower = np.concatenate([rhs, np.full(n_aux + shared_targets.size, -np.inf)])
+        row_upper = np.concatenate([rhs, np.zeros(n_aux), np.ones(shared_targets.size)])
         cover_row_start = k + n_aux
         aux_entry, aux_level = entries, q[entries]
     else:
@@ -195,8 +247,8 @@ def build(instance: Instance, kind: Literal["assignment", "threshold"] = "assign
         r_cols += [z, cols_z]
         r_vals += [np.ones(n_aux), -np.ones(rows_z.size)]
         n_rows = k + n_aux
-        row_lower = np.concatenate([np.ones(k), np.full(n_aux, -np.inf)])
-        row_upper = np.concatenate([np.ones(k), np.zeros(n_aux)])
+        row_lower = np.concatenate([rhs, np.full(n_aux, -np.inf)])
+        row_upper = np.concatenate([rhs, np.zeros(n_aux)])
         cover_row_start = -1
         aux_entry, aux_level = lvl_t.astype(np.int64), lvl_q
     n_vars = n_s + n_aux

@@ -39,17 +39,25 @@ import numpy as np
 from mgc.instance import Instance
 from mgc.objective import evaluate, marginal_gains, robot_best_gains
 from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
-from mgc.solvers.formulation import KINDS, Formulation, build
+from mgc.solvers.formulation import KINDS, Formulation, build, model_nonzeros
 from mgc.solvers.greedy import greedy
 from mgc.solvers.highs import BackendAnswer, check_options
+from mgc.solvers.local_search import local_search
 from mgc.solvers.lp import backend, choose_lp_options, relaxation
+from mgc.solvers.reductions import Aggregation, split, undominated
+from mgc.solvers.reductions import components as find_components
 from mgc.solvers.registry import Guarantee, Method, one
+from mgc.solvers.rounding import derandomize
 from mgc.validation import check_choice
 
 __all__ = ["ilp", "ilp_cvxpy", "Restriction", "GUARANTEE"]
 
-#: The formulation an ILP solve uses (see :mod:`mgc.solvers.formulation`).
-FormulationKind = Literal["assignment", "threshold"]
+#: The formulation an ILP solve uses (see :mod:`mgc.solvers.formulation`); ``"auto"``
+#: picks by structure (:func:`choose_formulation`).
+FormulationKind = Literal["auto", "assignment", "threshold"]
+
+#: The formulation choices (``"auto"``: :func:`choose_formulation`).
+FORMULATIONS = ("auto", *KINDS)
 
 #: An LP value above this counts as "in the LP's support" for the support MIP.
 SUPPORT_THRESHOLD = 1e-6
@@ -124,19 +132,23 @@ class _Run:
     work: Restriction | None = None                      # what the final MIP solves
     excluded_bound: float = -np.inf                      # best bound of a removed candidate
     mip: _MipAnswer | None = None
+    aggregation: Aggregation | None = None               # interchangeable robots merged
+    incumbents: dict[str, float] = field(default_factory=dict)  # heuristic -> its value
 
     def remaining(self, share: float = 1.0) -> float | None:
         if self.time_limit is None:
             return None
         return max(1e-3, share * (self.time_limit - (time.perf_counter() - self.t0)))
 
-    def offer(self, assignment: np.ndarray | None) -> None:
+    def offer(self, assignment: np.ndarray | None, source: str | None = None) -> None:
         """Keep ``assignment`` (original indices) if it beats the incumbent."""
         if assignment is None:
             return
         v = evaluate(self.instance, assignment)
+        if source is not None:
+            self.incumbents[source] = v
         if v > self.best_value:
-            self.best, self.best_value = assignment, v
+            self.best, self.best_value = np.asarray(assignment, dtype=np.int64), v
 
     def gap(self) -> float:
         return relative_gap(self.best_value, min(self.upper))  # type: ignore[return-value]
@@ -151,11 +163,16 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
         return None if time_limit is None else max(1e-3, time_limit - (time.perf_counter() - t0))
 
     sub = restriction.instance
-    form = build(sub, run.formulation)
+    agg = run.aggregation if restriction.kept is None else None
+    model, multiplicity = (sub, None) if agg is None else (agg.instance, agg.multiplicity)
+    kind = (choose_formulation(model, multiplicity=multiplicity) if run.formulation == "auto"
+            else run.formulation)
+    form = build(model, kind, multiplicity=multiplicity)
     solve = backend(run.backend)
     kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": run.options}
     if start is not None:
-        kwargs["start"] = form.point_from(sub, restriction.forward(start))
+        kwargs["start"] = (form.point_from(sub, restriction.forward(start)) if agg is None
+                           else _aggregated_point(form, agg, start))
     ans: BackendAnswer = solve(form, **kwargs)
     notes = []
     if start is not None and _inconsistent(form, ans):
@@ -170,8 +187,30 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
                      "start; solved again without it")
     assignment = None
     if ans.values is not None:
-        assignment = restriction.invert(form.assignment_from(sub, ans.values))
+        if agg is None:
+            assignment = restriction.invert(form.assignment_from(sub, ans.values))
+        else:
+            assignment = agg.expand(ans.values[: form.n_s] > 0.5)
     return _MipAnswer(ans, form, assignment, notes)
+
+
+def choose_formulation(instance: Instance, *, multiplicity: np.ndarray | None = None) -> str:
+    """The formulation ``"auto"`` uses: the one with fewer nonzeros (ties: assignment).
+
+    Both have the same LP relaxation (:mod:`mgc.solvers.formulation`), so the smaller
+    model is the cheaper one to solve: the threshold model wins where targets have few
+    distinct qualities (binary coverage: it is the textbook MCLP model), the assignment
+    model where qualities are continuous (a target's levels then grow quadratically).
+    Measured per family in ``benchmarks/results/exact_families.md``.
+    """
+    a = model_nonzeros(instance, "assignment", multiplicity=multiplicity)
+    t = model_nonzeros(instance, "threshold", multiplicity=multiplicity)
+    return "threshold" if t < a else "assignment"
+
+
+def _aggregated_point(form: Formulation, agg: Aggregation, assignment: np.ndarray) -> np.ndarray:
+    """The aggregated model's point of an original assignment (duplicate rows replaced)."""
+    return form.point_of_candidates(agg.instance, np.flatnonzero(agg.rows_of(assignment)))
 
 
 def _inconsistent(form: Formulation, ans: BackendAnswer) -> bool:
@@ -189,6 +228,28 @@ def _greedy_seed(run: _Run) -> None:
     run.best, run.best_value = np.asarray(run.seed.assignment), run.seed.objective
     run.upper.append(run.seed.bound)
     run.phases["greedy_seconds"] = run.seed.seconds
+
+
+def _local_search_incumbent(run: _Run) -> None:
+    """Swap local search from the incumbent (``best``'s first step), for a stronger start."""
+    t1 = time.perf_counter()
+    found = local_search(run.instance, start=[int(a) for a in run.best],
+                         time_limit=run.remaining(0.1))
+    run.offer(np.asarray(found.assignment), "local-search")
+    run.phases["local_search_seconds"] = time.perf_counter() - t1
+
+
+def _lp_round_incumbent(run: _Run) -> None:
+    """``lp-round`` on the LP already solved (conditional expectations from its s), then
+    local search from it: the rest of ``best``'s incumbents, without a second LP."""
+    assert run.lp is not None
+    t1 = time.perf_counter()
+    rounded, _ = derandomize(run.instance, np.asarray(run.lp.stats["s"], dtype=np.float64))
+    run.offer(rounded, "lp-round")
+    found = local_search(run.instance, start=[int(a) for a in rounded],
+                         time_limit=run.remaining(0.1))
+    run.offer(np.asarray(found.assignment), "local-search from lp-round")
+    run.phases["lp_round_seconds"] = time.perf_counter() - t1
 
 
 def _lp_bound(run: _Run) -> bool:
@@ -304,39 +365,183 @@ def _assemble(run: _Run, method: str, fixing: bool) -> Result:
                   stats=stats)
 
 
-def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: float | None,
-         formulation: str, warm_start: bool, fixing: bool,
-         options: dict[str, Any] | None) -> Result:
-    run = _Run(instance, backend_name, check_choice("formulation", formulation, KINDS), options,
-               time_limit)
-    check_options(options)  # HiGHS options, whichever path (cvxpy's MIP solver is HiGHS)
+@dataclass(frozen=True)
+class _Plan:
+    """What the pipeline runs (the ``ilp`` options after checking)."""
+
+    method: str
+    backend: str
+    formulation: str
+    warm_start: bool
+    fixing: bool
+    options: dict[str, Any] | None
+    dominance: bool
+    components: bool
+    aggregate: bool
+    incumbents: bool
+
+
+def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
+    """The pipeline of the module docstring on one (reduced) instance."""
+    run = _Run(instance, plan.backend, plan.formulation, plan.options, time_limit)
     _greedy_seed(run)
-    if fixing and _lp_bound(run):
+    if plan.incumbents:
+        _local_search_incumbent(run)
+    if plan.aggregate:
+        agg = Aggregation.apply(instance)
+        if agg.useful:
+            run.aggregation = agg
+            run.phases["aggregated_robots"] = instance.n_robots - len(agg.classes)
+    if plan.fixing and run.aggregation is None and _lp_bound(run):
+        if plan.incumbents:
+            _lp_round_incumbent(run)
         _support_incumbent(run)
         _lagrangian_fixing(run)
-    _final_mip(run, warm_start)
-    return _assemble(run, method, fixing)
+    _final_mip(run, plan.warm_start)
+    return _assemble(run, plan.method, plan.fixing)
+
+
+def _single_robot(instance: Instance, method: str) -> Result:
+    """A one-robot instance: its best trajectory, optimal by enumeration."""
+    t0 = time.perf_counter()
+    x = int(np.argmax(np.asarray(instance.qualities.sum(axis=1)).ravel()))
+    v = evaluate(instance, [x])
+    return Result(method=method, status=Status.OPTIMAL, objective=v, assignment=(x,), bound=v,
+                  seconds=time.perf_counter() - t0, message="one robot: its best trajectory",
+                  stats={"formulation": "none"})
+
+
+def _reduced(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
+    """Dominated candidates out, components apart, each solved by :func:`_core`, combined."""
+    t0 = time.perf_counter()
+    reductions: dict[str, Any] = {}
+    work = Restriction.identity(instance)
+    if plan.dominance:
+        keep = undominated(instance)
+        reductions["dominated_candidates"] = int((~keep).sum())
+        if not keep.all():
+            work = Restriction.apply(instance, keep)
+    groups = (find_components(work.instance) if plan.components
+              else [np.arange(instance.n_robots)])
+    reductions["components"] = len(groups)
+    reductions["reduction_seconds"] = time.perf_counter() - t0
+
+    def left() -> float | None:
+        return None if time_limit is None else max(1e-3, time_limit - (time.perf_counter() - t0))
+
+    if len(groups) == 1:
+        part = _core(work.instance, plan, left())
+        parts = [(np.arange(instance.n_robots), part)]
+    else:
+        pieces = split(work.instance, groups)
+        sizes = np.array([p.instance.nnz + p.instance.n_candidates for p in pieces], dtype=float)
+        parts = []
+        unsolved = float(sizes.sum())
+        for i in np.argsort(-sizes, kind="stable"):  # largest first; a share of what is left
+            piece = pieces[i]
+            share = None if time_limit is None else left() * sizes[i] / unsolved
+            unsolved -= sizes[i]
+            solved = (_single_robot(piece.instance, plan.method) if piece.instance.n_robots == 1
+                      else _core(piece.instance, plan, share))
+            parts.append((i, solved))
+        parts = [(pieces[i].robots, r) for i, r in sorted(parts, key=lambda ir: ir[0])]
+    return _combine(instance, work, parts, reductions, plan, t0)
+
+
+def _combine(instance: Instance, work: Restriction, parts: list[tuple[np.ndarray, Result]],
+             reductions: dict[str, Any], plan: _Plan, t0: float) -> Result:
+    """One Result of the original from the parts' (status rules of :mod:`mgc.result`).
+
+    The objective is re-evaluated on the original instance; the bound is the sum of the
+    parts' bounds (each >= its part's optimum; the optima add up, and dominance keeps it).
+    """
+    full = np.zeros(instance.n_robots, dtype=np.int64)
+    for robots, r in parts:
+        full[robots] = np.asarray(r.assignment, dtype=np.int64)
+    assignment = work.invert(full)
+    objective = evaluate(instance, assignment)
+    bound = max(float(sum(r.bound for _, r in parts)), objective)
+    gap = relative_gap(objective, bound)
+    limits = [r.limit for _, r in parts if r.limit]
+    if gap <= OPTIMALITY_TOLERANCE:
+        status, limit = Status.OPTIMAL, None
+    elif limits:
+        status, limit = Status.FEASIBLE, limits[0]
+    else:
+        status, limit = Status.APPROXIMATE, None
+    if len(parts) == 1:
+        only = parts[0][1]
+        stats = {**only.stats, "reductions": reductions}
+        message = only.message
+        if status is Status.APPROXIMATE and "not proven optimal" not in message:
+            message += f"; the proven gap is {gap:.3g} > {OPTIMALITY_TOLERANCE:g}: not proven optimal"
+    else:
+        stats = {"formulation": plan.formulation, "fixing": plan.fixing, "reductions": reductions,
+                 "kept_candidates": int(sum(r.stats.get("kept_candidates", len(r.assignment))
+                                            for _, r in parts)),
+                 "parts": [{"robots": int(robots.size), "status": r.status.value,
+                            "objective": r.objective, "bound": r.bound, "seconds": r.seconds,
+                            "formulation": r.stats.get("formulation"), "limit": r.limit}
+                           for robots, r in parts]}
+        largest = max(robots.size for robots, _ in parts)
+        message = (f"{len(parts)} independent components (largest {largest} robots) solved "
+                   f"separately, {sum(r.status is Status.OPTIMAL for _, r in parts)} proven "
+                   "optimal")
+        stopped = [(robots, r) for robots, r in parts if r.limit]
+        if stopped:
+            message += (f"; stopped by the {stopped[0][1].limit} limit on a component of "
+                        f"{stopped[0][0].size} robots: {stopped[0][1].message}")
+        if status is Status.APPROXIMATE:
+            message += f"; the proven gap is {gap:.3g} > {OPTIMALITY_TOLERANCE:g}: not proven optimal"
+    if reductions.get("dominated_candidates"):
+        message += f"; {reductions['dominated_candidates']} dominated candidates removed"
+    return Result(method=plan.method, status=status, objective=objective,
+                  assignment=tuple(int(a) for a in assignment), bound=bound,
+                  seconds=time.perf_counter() - t0, message=message, limit=limit, stats=stats)
+
+
+def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: float | None,
+         formulation: str, warm_start: bool, fixing: bool,
+         options: dict[str, Any] | None, dominance: bool = False, components: bool = False,
+         aggregate: bool = False, incumbents: bool = False) -> Result:
+    plan = _Plan(method, backend_name, check_choice("formulation", formulation, FORMULATIONS),
+                 warm_start, fixing, options, dominance, components, aggregate, incumbents)
+    check_options(options)  # HiGHS options, whichever path (cvxpy's MIP solver is HiGHS)
+    if not (dominance or components):
+        return _core(instance, plan, time_limit)
+    return _reduced(instance, plan, time_limit)
 
 
 def ilp(instance: Instance, *, time_limit: float | None = None,
-        formulation: FormulationKind = "assignment", warm_start: bool = True, fixing: bool = True,
-        options: dict[str, Any] | None = None) -> Result:
-    """Exact optimum with HiGHS (branch and cut), after LP-guided reductions.
+        formulation: FormulationKind = "auto", warm_start: bool = True, fixing: bool = True,
+        dominance: bool = True, components: bool = True, aggregate: bool = True,
+        incumbents: bool = True, options: dict[str, Any] | None = None) -> Result:
+    """Exact optimum with HiGHS (branch and cut), after structural and LP-guided reductions.
 
-    Pipeline (``fixing=True``, the default; see the module docstring): greedy; the LP
-    relaxation, whose duals w certify ``OPT <= B(w)``; the MIP restricted to the LP's
-    support, for a strong incumbent I; Lagrangian fixing -- candidate c of robot j is
-    removed when ``B(w) - (max_x gain_j(x | w) - gain(c | w)) < I``; finally the MIP over
-    what is left, seeded with I. The bound reported is ``min(greedy's, B(w), max(MIP bound,
-    best bound of a removed candidate))``: each term is a proven upper bound on OPT.
-    ``fixing=False`` gives HiGHS the whole model at once.
+    Structure first (:mod:`mgc.solvers.reductions`; each preserves the optimum):
+    ``dominance`` removes candidates dominated by another of the same robot;
+    ``components`` solves the robots that share no target separately and adds up values
+    and bounds; ``aggregate`` merges interchangeable robots (equal candidate sets) into one
+    binary per distinct candidate (the MCLP model), removing their symmetry.
+
+    Then per component (``fixing=True``, the default; see the module docstring): greedy
+    (and, with ``incumbents``, local search from it); the LP relaxation, whose duals w
+    certify ``OPT <= B(w)`` (``incumbents``: lp-round of its solution and local search
+    from that -- the incumbents of ``best``); the MIP restricted to the LP's support, for a
+    strong incumbent I; Lagrangian fixing -- candidate c of robot j is removed when
+    ``B(w) - (max_x gain_j(x | w) - gain(c | w)) < I``; finally the MIP over what is left,
+    seeded with I. The bound reported is ``min(greedy's, B(w), max(MIP bound, best bound of
+    a removed candidate))`` per component, summed. ``fixing=False`` gives HiGHS the whole
+    model at once. Aggregated components skip the LP steps (their model is small).
 
     Guarantee: ``objective <= OPT <= bound``; ``status == "optimal"`` iff the relative gap is
     at most 1e-9. ``options`` go to HiGHS (e.g. ``{"mip_heuristic_effort": 0.1}``);
-    ``formulation`` is ``"assignment"`` (default; see the benchmark) or ``"threshold"``.
+    ``formulation`` is ``"auto"`` (default: the model with fewer nonzeros,
+    :func:`choose_formulation`), ``"assignment"`` or ``"threshold"``.
     """
     return _ilp(instance, "ilp", "highs", time_limit=time_limit, formulation=formulation,
-                warm_start=warm_start, fixing=fixing, options=options)
+                warm_start=warm_start, fixing=fixing, options=options, dominance=dominance,
+                components=components, aggregate=aggregate, incumbents=incumbents)
 
 
 def ilp_cvxpy(instance: Instance, *, time_limit: float | None = None,
@@ -355,7 +560,8 @@ GUARANTEE = Guarantee(
     "doi:10.1007/s12532-017-0130-5)", "1", one)
 
 _OPTIONS = {
-    "formulation": "the MIP model: assignment (y_ci <= s_c) or threshold (levels per target)",
+    "formulation": "the MIP model: auto (the one with fewer nonzeros), assignment "
+                   "(y_ci <= s_c) or threshold (levels per target)",
     "options": "HiGHS options, e.g. {'mip_heuristic_effort': 0.1}",
 }
 
@@ -365,7 +571,11 @@ METHODS = (
            "for an incumbent, Lagrangian fixing of candidates that cannot beat it, then the MIP "
            "seeded with the incumbent",
            option_help={**_OPTIONS, "warm_start": "give HiGHS the incumbent as a MIP start",
-                        "fixing": "run the LP-guided reductions (False: the whole model at once)"}),
+                        "fixing": "run the LP-guided reductions (False: the whole model at once)",
+                        "dominance": "remove candidates dominated by another of the same robot",
+                        "components": "solve robots that share no target separately",
+                        "aggregate": "merge robots with equal candidate sets (MCLP model)",
+                        "incumbents": "local search and lp-round incumbents before the MIP"}),
     Method("ilp-cvxpy", ilp_cvxpy, "exact", GUARANTEE,
            "the same model through cvxpy (HiGHS), without reductions: an independent "
            "cross-check", option_help=_OPTIONS),

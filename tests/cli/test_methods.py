@@ -24,8 +24,8 @@ def test_json_is_the_records(capsys):
     assert docs == [method_info(m).describe() for m in methods()]
     ilp = next(d for d in docs if d["name"] == "ilp")
     assert ilp["time_limit"] is True and ilp["guarantee"]["ratio"] == "1"
-    assert {"name": "formulation", "type": "str", "default": "assignment",
-            "choices": ["assignment", "threshold"]}.items() <= ilp["options"][0].items()
+    assert {"name": "formulation", "type": "str", "default": "auto",
+            "choices": ["auto", "assignment", "threshold"]}.items() <= ilp["options"][0].items()
 
 
 def test_markdown_is_the_readme_table(capsys):

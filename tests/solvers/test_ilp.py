@@ -130,6 +130,7 @@ def test_a_finished_solve_that_cannot_close_the_gap_is_approximate_not_a_limit(m
                              solve_seconds=0.0)
 
     monkeypatch.setattr(ilp_module, "backend", lambda name: finished_with_a_gap)
-    r = mgc.solve(inst, method="ilp", fixing=False)
+    # no local search: it would find the optimum 2.0 and meet the bound
+    r = mgc.solve(inst, method="ilp", fixing=False, incumbents=False)
     assert r.status is mgc.Status.APPROXIMATE and r.limit is None
     assert "not proven optimal" in r.message and r.bound == pytest.approx(1.5)

@@ -1,0 +1,249 @@
+"""Structure the exact solver exploits: dominated candidates, independent components,
+interchangeable robots.
+
+Each reduction maps an instance to smaller ones and solutions back, and preserves the
+optimum (the proofs are in the docstrings). The ILP pipeline (:mod:`mgc.solvers.ilp`) always
+evaluates the assignment it returns with :func:`mgc.evaluate` on the *original* instance, so
+a reduction can only cost time, never correctness of the reported objective.
+
+:func:`undominated`
+    Candidate c of robot j is dominated by candidate c' of the same robot when
+    ``q_ci <= q_c'i`` for every target i. Replacing c by c' in any assignment leaves every
+    target's coverage at least as large, so some optimal assignment uses no dominated
+    candidate; of candidates with equal qualities one (the lowest index) is kept. Hence the
+    restricted instance has the same optimum, and every assignment of it is one of the
+    original.
+:func:`components`
+    Robots linked when some candidates of both give one target a positive quality; the
+    connected components (scipy.sparse.csgraph) share no target with positive quality, so
+    ``f`` is the sum of the components' values and the optimum the sum of their optima
+    (and bounds add). :func:`split` builds the component instances (targets relabelled).
+:class:`Aggregation`
+    Robots whose candidate sets are equal (the same rows of qualities, in any order) are
+    interchangeable: the value of an assignment depends only on the *set* of rows chosen.
+    A class of p such robots with r distinct rows is modelled by one binary n_c per row with
+    ``sum_c n_c = min(p, r)`` (the maximal covering location model): choosing a row twice is
+    never better than choosing an unused one (f is monotone), so distinct rows lose nothing,
+    and the p! relabellings of every solution collapse into one. :meth:`Aggregation.expand`
+    maps the chosen rows back to one trajectory per robot.
+
+References: dominance and symmetry in integer programming, e.g. F. Margot, "Symmetry in
+integer linear programming", in 50 Years of Integer Programming (2010) 647-686,
+doi:10.1007/978-3-540-68279-0_17; the maximal covering location problem, R. Church and
+C. ReVelle, Papers Reg. Sci. Assoc. 32 (1974) 101-118, doi:10.1007/BF01942293.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+from mgc._csr import concat_ranges
+from mgc.instance import Instance
+
+__all__ = ["undominated", "components", "split", "Part", "Aggregation", "interchangeable"]
+
+
+# ---------------------------------------------------------------------- dominance
+def undominated(instance: Instance) -> np.ndarray:
+    """Keep mask (one bool per candidate): False for a candidate dominated by another of its
+    robot (see the module docstring); of equal candidates the lowest index is kept.
+
+    Every robot keeps at least one candidate. Cost: one sparse product per robot of its
+    support matrix with its transpose, then a check of the pairs whose supports nest.
+    """
+    keep = np.ones(instance.n_candidates, dtype=bool)
+    q = instance.qualities
+    positive = q.copy()
+    positive.data = np.where(positive.data > 0, positive.data, 0.0)
+    positive.eliminate_zeros()
+    offsets = instance.offsets
+    for j in range(instance.n_robots):
+        lo, hi = int(offsets[j]), int(offsets[j + 1])
+        if hi - lo < 2:
+            continue
+        block = positive[lo:hi]
+        support = (block > 0).astype(np.int32)
+        size = np.asarray(support.sum(axis=1)).ravel()
+        common = (support @ support.T).toarray()
+        # b can dominate a only if supp(a) is inside supp(b).
+        a_idx, b_idx = np.nonzero(common == size[:, None])
+        pairs = a_idx != b_idx
+        a_idx, b_idx = a_idx[pairs], b_idx[pairs]
+        if a_idx.size == 0:
+            continue
+        dense = block.toarray()
+        dominated = np.all(dense[a_idx] <= dense[b_idx], axis=1)
+        equal = dominated & np.all(dense[a_idx] == dense[b_idx], axis=1)
+        # Remove a if strictly dominated, or equal to a lower-index b.
+        remove = dominated & (~equal | (b_idx < a_idx))
+        keep[lo + a_idx[remove]] = False
+    return keep
+
+
+# ---------------------------------------------------------------------- components
+def components(instance: Instance) -> list[np.ndarray]:
+    """The robots of each connected component (sorted arrays, components ordered by their
+    first robot): two robots are linked when candidates of both give a target a positive
+    quality."""
+    k, n = instance.n_robots, instance.n_targets
+    pos = instance.data > 0
+    rows = instance.entry_robot[pos]
+    cols = instance.indices[pos].astype(np.int64) + k
+    graph = sp.coo_array((np.ones(rows.size, dtype=np.int8), (rows, cols)), shape=(k + n, k + n))
+    _, labels = connected_components(graph, directed=False)
+    robot_labels = labels[:k]
+    _, first, inverse = np.unique(robot_labels, return_index=True, return_inverse=True)
+    order = np.argsort(first)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(order.size)
+    group = rank[inverse]
+    return [np.flatnonzero(group == g) for g in range(order.size)]
+
+
+@dataclass(frozen=True)
+class Part:
+    """One component: its robots (indices in the original) and its instance, whose targets
+    are the component's targets relabelled 0..n_part-1 (``targets`` maps them back)."""
+
+    robots: np.ndarray
+    targets: np.ndarray
+    instance: Instance
+
+
+def split(instance: Instance, groups: list[np.ndarray]) -> list[Part]:
+    """The instance of each group of robots (see :func:`components`), keeping only positive
+    qualities. Each part's value at an assignment equals the original's value restricted to
+    its robots' targets; for components the parts' values add up to the original's."""
+    parts = []
+    offsets, indptr = instance.offsets, instance.indptr
+    for robots in groups:
+        first, last = offsets[robots], offsets[robots + 1]
+        rows = concat_ranges(first, last - first)
+        lengths = indptr[rows + 1] - indptr[rows]
+        pos = concat_ranges(indptr[rows], lengths)
+        keep = instance.data[pos] > 0
+        row_of = np.repeat(np.arange(rows.size), lengths)[keep]
+        pos = pos[keep]
+        targets, local = np.unique(instance.indices[pos], return_inverse=True)
+        sub_indptr = np.zeros(rows.size + 1, dtype=np.int64)
+        np.cumsum(np.bincount(row_of, minlength=rows.size), out=sub_indptr[1:])
+        sub_offsets = np.zeros(robots.size + 1, dtype=np.int64)
+        np.cumsum(last - first, out=sub_offsets[1:])
+        sub = Instance.from_csr(sub_indptr, local, instance.data[pos], sub_offsets,
+                                int(targets.size), name=instance.name)
+        parts.append(Part(robots, targets, sub))
+    return parts
+
+
+# ---------------------------------------------------------------------- interchangeable robots
+def _row_keys(instance: Instance) -> list[bytes]:
+    """An exact key per candidate: its positive (target, quality) entries as bytes."""
+    keys = []
+    indptr, ind, data = instance.indptr, instance.indices, instance.data
+    for c in range(instance.n_candidates):
+        lo, hi = indptr[c], indptr[c + 1]
+        q = data[lo:hi]
+        pos = q > 0
+        keys.append(np.ascontiguousarray(ind[lo:hi][pos], dtype="<i4").tobytes() + b"|"
+                    + np.ascontiguousarray(q[pos], dtype="<f8").tobytes())
+    return keys
+
+
+def interchangeable(instance: Instance) -> list[np.ndarray]:
+    """Classes of robots with equal candidate sets (as sets of rows), by first robot."""
+    keys = _row_keys(instance)
+    offsets = instance.offsets
+    classes: dict[frozenset, list[int]] = {}
+    for j in range(instance.n_robots):
+        sig = frozenset(keys[offsets[j]:offsets[j + 1]])
+        classes.setdefault(sig, []).append(j)
+    return [np.asarray(v, dtype=np.int64) for v in classes.values()]
+
+
+@dataclass(frozen=True)
+class Aggregation:
+    """Interchangeable robots merged: :attr:`instance` has one robot per class (its distinct
+    rows as candidates) and :attr:`multiplicity` how many of them the class takes
+    (``min(p, r)``, see the module docstring). :meth:`expand` maps a choice of rows back to
+    an assignment of the original, :meth:`rows_of` an original assignment to the 0/1 row
+    choice (a MIP start: duplicated rows are replaced by unused ones, which never lowers
+    the value)."""
+
+    original: Instance
+    instance: Instance
+    classes: tuple[np.ndarray, ...]       # original robots of each class
+    multiplicity: np.ndarray              # rows each class chooses
+    row_trajectory: tuple[np.ndarray, ...]  # class K, robot r of it, row x -> trajectory
+    trajectory_row: tuple[np.ndarray, ...]  # original robot j, trajectory x -> row of its class
+
+    @classmethod
+    def apply(cls, instance: Instance, classes: list[np.ndarray] | None = None) -> "Aggregation":
+        classes = interchangeable(instance) if classes is None else classes
+        keys = _row_keys(instance)
+        offsets, indptr = instance.offsets, instance.indptr
+        rep_rows, counts, mult, traj = [], [], [], []
+        back: list[np.ndarray] = [np.zeros(0, dtype=np.int64)] * instance.n_robots
+        for members in classes:
+            j0 = int(members[0])
+            seen: dict[bytes, int] = {}
+            rows = []
+            for x in range(int(offsets[j0]), int(offsets[j0 + 1])):
+                if keys[x] not in seen:
+                    seen[keys[x]] = len(rows)
+                    rows.append(x)
+            rep_rows += rows
+            counts.append(len(rows))
+            mult.append(min(len(members), len(rows)))
+            table = np.empty((members.size, len(rows)), dtype=np.int64)
+            for r, j in enumerate(members):
+                lo, hi = int(offsets[j]), int(offsets[j + 1])
+                back[j] = np.array([seen[keys[x]] for x in range(lo, hi)], dtype=np.int64)
+                table[r, back[j][::-1]] = np.arange(hi - lo)[::-1]  # first trajectory per row
+            traj.append(table)
+        rows = np.asarray(rep_rows, dtype=np.int64)
+        lengths = indptr[rows + 1] - indptr[rows]
+        pos = concat_ranges(indptr[rows], lengths)
+        sub_indptr = np.zeros(rows.size + 1, dtype=np.int64)
+        np.cumsum(lengths, out=sub_indptr[1:])
+        sub_offsets = np.zeros(len(classes) + 1, dtype=np.int64)
+        np.cumsum(counts, out=sub_offsets[1:])
+        sub = Instance.from_csr(sub_indptr, instance.indices[pos], instance.data[pos],
+                                sub_offsets, instance.n_targets, name=instance.name)
+        return cls(instance, sub, tuple(classes), np.asarray(mult, dtype=np.int64), tuple(traj),
+                   tuple(back))
+
+    @property
+    def useful(self) -> bool:
+        """Does some class merge two or more robots?"""
+        return any(c.size > 1 for c in self.classes)
+
+    def expand(self, chosen: np.ndarray) -> np.ndarray:
+        """An assignment of the original from ``chosen`` (a bool per row of :attr:`instance`,
+        ``multiplicity[K]`` rows per class): the class's robots take its chosen rows in
+        order, robots beyond the rows available take the first chosen row again."""
+        out = np.zeros(self.original.n_robots, dtype=np.int64)
+        offsets = self.instance.offsets
+        for K, members in enumerate(self.classes):
+            rows = np.flatnonzero(chosen[offsets[K]:offsets[K + 1]])
+            if rows.size == 0:
+                rows = np.array([0])
+            for r, j in enumerate(members):
+                out[j] = self.row_trajectory[K][r, rows[min(r, rows.size - 1)]]
+        return out
+
+    def rows_of(self, assignment: np.ndarray) -> np.ndarray:
+        """The 0/1 row choice of an original assignment (a feasible point of the model)."""
+        chosen = np.zeros(self.instance.n_candidates, dtype=bool)
+        offsets = self.instance.offsets
+        for K, members in enumerate(self.classes):
+            local = {int(self.trajectory_row[j][assignment[j]]) for j in members}
+            need = int(self.multiplicity[K])
+            picked = sorted(local)[:need]
+            spare = [x for x in range(int(offsets[K + 1] - offsets[K])) if x not in local]
+            picked += spare[: need - len(picked)]
+            chosen[offsets[K] + np.asarray(picked, dtype=np.int64)] = True
+        return chosen
