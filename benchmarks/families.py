@@ -29,7 +29,7 @@ family's 12 x 120 x 1500):
     along the corridor (5) and +-1 m along with +-0.75 m across it (4), targets uniform in the corridor, radius 2 m,
     quality 1 / (1 + d): little overlap, mostly between neighbours.
 ``sparse``
-    Unstructured: each candidate covers 3 to 8 targets drawn uniformly, qualities uniform
+    Unstructured: each candidate covers 1 to 5 targets drawn uniformly, qualities uniform
     on (0, 1] rounded to 3 decimals (ties).
 ``mclp``
     The maximal covering location problem: p identical robots share one candidate set (the
@@ -156,7 +156,7 @@ def sparse(k: int, m: int, n: int, seed: int) -> mgc.Instance:
     for _ in range(k):
         rows = []
         for _ in range(m):
-            size = int(rng.integers(3, 9))
+            size = int(rng.integers(1, 6))
             t = np.sort(rng.choice(n, size, replace=False))
             q = np.round(rng.uniform(0.001, 1.0, size), 3)
             rows.append((t, q))

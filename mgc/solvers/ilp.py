@@ -168,6 +168,7 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
     kind = (choose_formulation(model, multiplicity=multiplicity) if run.formulation == "auto"
             else run.formulation)
     form = build(model, kind, multiplicity=multiplicity)
+    run.phases["formulation"] = kind
     solve = backend(run.backend)
     kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": run.options}
     if start is not None:
@@ -295,13 +296,25 @@ def _lagrangian_fixing(run: _Run) -> None:
     run.phases["kept_candidates"] = int(keep.sum())
 
 
-def _final_mip(run: _Run, warm_start: bool) -> None:
-    """The MIP over the candidates left, seeded with the incumbent when the backend takes it."""
+def _final_mip(run: _Run, warm_start: bool, by_component: bool = False) -> None:
+    """The MIP over the candidates left, seeded with the incumbent when the backend takes it.
+
+    ``by_component``: when the candidates left fall into independent components (robots
+    that share no target), each is its own MIP, and one whose incumbent already meets its
+    share of B(w) needs none (:func:`_component_mips`).
+    """
     if run.gap() <= OPTIMALITY_TOLERANCE:
         run.notes.append("the incumbent meets the LP bound: no branch and bound needed")
         return
     work = run.work or Restriction.identity(run.instance)
     start = run.best if warm_start and run.backend == "highs" else None
+    if by_component and run.lp is not None and run.lp.certificate is not None \
+            and run.aggregation is None:
+        groups = find_components(work.instance)
+        run.phases["mip_components"] = len(groups)
+        if len(groups) > 1:
+            _component_mips(run, work, groups, start is not None)
+            return
     t1 = time.perf_counter()
     run.mip = _mip(run, work, time_limit=run.remaining(), start=start)
     run.phases["mip_seconds"] = time.perf_counter() - t1
@@ -316,6 +329,74 @@ def _final_mip(run: _Run, warm_start: bool) -> None:
                          "by HiGHS to mip_rel_gap 1e-9")
     if mip_bound is not None:
         run.upper.append(max(mip_bound, run.excluded_bound))
+
+
+def _component_mips(run: _Run, work: Restriction, groups: list[np.ndarray],
+                    warm_start: bool) -> None:
+    """One MIP per independent component of ``work.instance``, closed ones skipped.
+
+    B(w) splits over components: with ``G_c = sum_{i in T_c} w_i + sum_{j in R_c} max_x
+    gain_j(x | w)`` for component c (its targets T_c and robots R_c), the restricted
+    instance's optimum is at most ``W_0 + sum_c min(G_c, MIP bound_c)`` (W_0 the w of the
+    targets no candidate left covers), since the components' values add up. A component
+    whose incumbent is within the tolerance of G_c is proven by the bound alone. The bound
+    of the whole run is the max of that sum and the best bound of a removed candidate.
+    """
+    assert run.lp is not None and run.lp.certificate is not None and run.best is not None
+    t1 = time.perf_counter()
+    sub = work.instance
+    w = np.asarray(run.lp.certificate, dtype=np.float64)
+    best_gain = robot_best_gains(sub, marginal_gains(sub, w))
+    current = work.forward(run.best)
+    improved = current.copy()
+    parts = split(sub, groups)
+    sizes = np.array([p.instance.nnz + p.instance.n_candidates for p in parts], dtype=float)
+    total = float(w.sum())
+    answers: list[_MipAnswer] = []
+    closed = 0
+    unsolved = float(sizes.sum())
+    for i in np.argsort(-sizes, kind="stable"):  # largest first; each a share of the time left
+        part = parts[i]
+        own = float(w[part.targets].sum())
+        share_bound = own + float(best_gain[part.robots].sum())
+        mine = current[part.robots]
+        value = evaluate(part.instance, mine)
+        limit = None if run.time_limit is None else run.remaining(sizes[i] / unsolved)
+        unsolved -= sizes[i]
+        if relative_gap(value, share_bound) <= OPTIMALITY_TOLERANCE:
+            closed += 1
+            total += share_bound - own
+            continue
+        found = _mip(run, Restriction.identity(part.instance), time_limit=limit,
+                     start=mine if warm_start else None)
+        answers.append(found)
+        run.notes += found.notes
+        if found.assignment is not None and evaluate(part.instance, found.assignment) > value:
+            improved[part.robots] = found.assignment
+        mip_bound = found.answer.dual_bound
+        total += (share_bound if mip_bound is None else min(share_bound, mip_bound)) - own
+    run.offer(work.invert(improved))
+    run.upper.append(max(total, run.excluded_bound))
+    run.phases.update(mip_seconds=time.perf_counter() - t1, components_closed_by_bound=closed,
+                      component_mips=len(answers))
+    if answers:
+        run.mip = _merged(answers, total)
+
+
+def _merged(answers: list[_MipAnswer], bound: float) -> _MipAnswer:
+    """One answer standing for several component MIPs (the largest model's, with the limit
+    of any that hit one, summed work and the combined bound)."""
+    largest = max(answers, key=lambda a: a.form.A.nnz)
+    stopped = [a.answer for a in answers if a.answer.limit]
+    first = stopped[0] if stopped else largest.answer
+    stats = dict(first.stats)
+    stats["nodes"] = int(sum(a.answer.stats.get("nodes", 0) for a in answers))
+    merged = BackendAnswer(
+        raw_status=first.raw_status, limit=first.limit, finished=not stopped, values=None,
+        row_duals=None, objective=None, dual_bound=bound,
+        build_seconds=float(sum(a.answer.build_seconds for a in answers)),
+        solve_seconds=float(sum(a.answer.solve_seconds for a in answers)), stats=stats)
+    return _MipAnswer(merged, largest.form, None, [])
 
 
 def _assemble(run: _Run, method: str, fixing: bool) -> Result:
@@ -348,6 +429,7 @@ def _assemble(run: _Run, method: str, fixing: bool) -> Result:
         message += "; " + "; ".join(run.notes)
     stats: dict[str, Any] = {
         "formulation": run.formulation, "fixing": fixing, **run.phases,
+        "incumbents": dict(run.incumbents),
         "greedy_objective": run.seed.objective, "greedy_bound": run.seed.bound,
         "lp_bound": None if run.lp is None else run.lp.bound,
     }
@@ -397,107 +479,33 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
             _lp_round_incumbent(run)
         _support_incumbent(run)
         _lagrangian_fixing(run)
-    _final_mip(run, plan.warm_start)
+    _final_mip(run, plan.warm_start, plan.components)
     return _assemble(run, plan.method, plan.fixing)
 
 
-def _single_robot(instance: Instance, method: str) -> Result:
-    """A one-robot instance: its best trajectory, optimal by enumeration."""
-    t0 = time.perf_counter()
-    x = int(np.argmax(np.asarray(instance.qualities.sum(axis=1)).ravel()))
-    v = evaluate(instance, [x])
-    return Result(method=method, status=Status.OPTIMAL, objective=v, assignment=(x,), bound=v,
-                  seconds=time.perf_counter() - t0, message="one robot: its best trajectory",
-                  stats={"formulation": "none"})
-
-
 def _reduced(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
-    """Dominated candidates out, components apart, each solved by :func:`_core`, combined."""
+    """Dominated candidates out (the optimum is kept), :func:`_core` on the rest, and the
+    answer mapped back and re-evaluated on the original instance."""
     t0 = time.perf_counter()
-    reductions: dict[str, Any] = {}
-    work = Restriction.identity(instance)
-    if plan.dominance:
-        keep = undominated(instance)
-        reductions["dominated_candidates"] = int((~keep).sum())
-        if not keep.all():
-            work = Restriction.apply(instance, keep)
-    groups = (find_components(work.instance) if plan.components
-              else [np.arange(instance.n_robots)])
-    reductions["components"] = len(groups)
-    reductions["reduction_seconds"] = time.perf_counter() - t0
-
-    def left() -> float | None:
-        return None if time_limit is None else max(1e-3, time_limit - (time.perf_counter() - t0))
-
-    if len(groups) == 1:
-        part = _core(work.instance, plan, left())
-        parts = [(np.arange(instance.n_robots), part)]
-    else:
-        pieces = split(work.instance, groups)
-        sizes = np.array([p.instance.nnz + p.instance.n_candidates for p in pieces], dtype=float)
-        parts = []
-        unsolved = float(sizes.sum())
-        for i in np.argsort(-sizes, kind="stable"):  # largest first; a share of what is left
-            piece = pieces[i]
-            share = None if time_limit is None else left() * sizes[i] / unsolved
-            unsolved -= sizes[i]
-            solved = (_single_robot(piece.instance, plan.method) if piece.instance.n_robots == 1
-                      else _core(piece.instance, plan, share))
-            parts.append((i, solved))
-        parts = [(pieces[i].robots, r) for i, r in sorted(parts, key=lambda ir: ir[0])]
-    return _combine(instance, work, parts, reductions, plan, t0)
-
-
-def _combine(instance: Instance, work: Restriction, parts: list[tuple[np.ndarray, Result]],
-             reductions: dict[str, Any], plan: _Plan, t0: float) -> Result:
-    """One Result of the original from the parts' (status rules of :mod:`mgc.result`).
-
-    The objective is re-evaluated on the original instance; the bound is the sum of the
-    parts' bounds (each >= its part's optimum; the optima add up, and dominance keeps it).
-    """
-    full = np.zeros(instance.n_robots, dtype=np.int64)
-    for robots, r in parts:
-        full[robots] = np.asarray(r.assignment, dtype=np.int64)
-    assignment = work.invert(full)
+    keep = undominated(instance)
+    removed = int((~keep).sum())
+    if not removed:
+        r = _core(instance, plan, time_limit)
+        return r.replace(stats={**r.stats, "dominated_candidates": 0})
+    work = Restriction.apply(instance, keep)
+    left = None if time_limit is None else max(1e-3, time_limit - (time.perf_counter() - t0))
+    r = _core(work.instance, plan, left)
+    assignment = work.invert(r.assignment)
     objective = evaluate(instance, assignment)
-    bound = max(float(sum(r.bound for _, r in parts)), objective)
-    gap = relative_gap(objective, bound)
-    limits = [r.limit for _, r in parts if r.limit]
-    if gap <= OPTIMALITY_TOLERANCE:
-        status, limit = Status.OPTIMAL, None
-    elif limits:
-        status, limit = Status.FEASIBLE, limits[0]
-    else:
-        status, limit = Status.APPROXIMATE, None
-    if len(parts) == 1:
-        only = parts[0][1]
-        stats = {**only.stats, "reductions": reductions}
-        message = only.message
-        if status is Status.APPROXIMATE and "not proven optimal" not in message:
-            message += f"; the proven gap is {gap:.3g} > {OPTIMALITY_TOLERANCE:g}: not proven optimal"
-    else:
-        stats = {"formulation": plan.formulation, "fixing": plan.fixing, "reductions": reductions,
-                 "kept_candidates": int(sum(r.stats.get("kept_candidates", len(r.assignment))
-                                            for _, r in parts)),
-                 "parts": [{"robots": int(robots.size), "status": r.status.value,
-                            "objective": r.objective, "bound": r.bound, "seconds": r.seconds,
-                            "formulation": r.stats.get("formulation"), "limit": r.limit}
-                           for robots, r in parts]}
-        largest = max(robots.size for robots, _ in parts)
-        message = (f"{len(parts)} independent components (largest {largest} robots) solved "
-                   f"separately, {sum(r.status is Status.OPTIMAL for _, r in parts)} proven "
-                   "optimal")
-        stopped = [(robots, r) for robots, r in parts if r.limit]
-        if stopped:
-            message += (f"; stopped by the {stopped[0][1].limit} limit on a component of "
-                        f"{stopped[0][0].size} robots: {stopped[0][1].message}")
-        if status is Status.APPROXIMATE:
-            message += f"; the proven gap is {gap:.3g} > {OPTIMALITY_TOLERANCE:g}: not proven optimal"
-    if reductions.get("dominated_candidates"):
-        message += f"; {reductions['dominated_candidates']} dominated candidates removed"
-    return Result(method=plan.method, status=status, objective=objective,
-                  assignment=tuple(int(a) for a in assignment), bound=bound,
-                  seconds=time.perf_counter() - t0, message=message, limit=limit, stats=stats)
+    bound = max(r.bound, objective)
+    status, limit = r.status, r.limit
+    if status is Status.OPTIMAL and relative_gap(objective, bound) > OPTIMALITY_TOLERANCE:
+        status = Status.APPROXIMATE  # the same trajectories, so the same value: defensive
+    return r.replace(assignment=tuple(int(a) for a in assignment), objective=objective,
+                     bound=bound, status=status, limit=limit,
+                     seconds=time.perf_counter() - t0,
+                     message=f"{r.message}; {removed} dominated candidates removed first",
+                     stats={**r.stats, "dominated_candidates": removed})
 
 
 def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: float | None,
@@ -507,7 +515,7 @@ def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: floa
     plan = _Plan(method, backend_name, check_choice("formulation", formulation, FORMULATIONS),
                  warm_start, fixing, options, dominance, components, aggregate, incumbents)
     check_options(options)  # HiGHS options, whichever path (cvxpy's MIP solver is HiGHS)
-    if not (dominance or components):
+    if not dominance:
         return _core(instance, plan, time_limit)
     return _reduced(instance, plan, time_limit)
 

@@ -52,35 +52,52 @@ def undominated(instance: Instance) -> np.ndarray:
     """Keep mask (one bool per candidate): False for a candidate dominated by another of its
     robot (see the module docstring); of equal candidates the lowest index is kept.
 
-    Every robot keeps at least one candidate. Cost: one sparse product per robot of its
-    support matrix with its transpose, then a check of the pairs whose supports nest.
+    Every robot keeps at least one candidate (domination is a preorder: some maximal
+    candidate survives). Vectorised: the pairs of one robot's candidates whose supports nest
+    come from one sparse product (columns keyed by (robot, target)), then their qualities
+    are compared entry by entry.
     """
-    keep = np.ones(instance.n_candidates, dtype=bool)
-    q = instance.qualities
-    positive = q.copy()
-    positive.data = np.where(positive.data > 0, positive.data, 0.0)
-    positive.eliminate_zeros()
-    offsets = instance.offsets
-    for j in range(instance.n_robots):
-        lo, hi = int(offsets[j]), int(offsets[j + 1])
-        if hi - lo < 2:
-            continue
-        block = positive[lo:hi]
-        support = (block > 0).astype(np.int32)
-        size = np.asarray(support.sum(axis=1)).ravel()
-        common = (support @ support.T).toarray()
-        # b can dominate a only if supp(a) is inside supp(b).
-        a_idx, b_idx = np.nonzero(common == size[:, None])
-        pairs = a_idx != b_idx
-        a_idx, b_idx = a_idx[pairs], b_idx[pairs]
-        if a_idx.size == 0:
-            continue
-        dense = block.toarray()
-        dominated = np.all(dense[a_idx] <= dense[b_idx], axis=1)
-        equal = dominated & np.all(dense[a_idx] == dense[b_idx], axis=1)
-        # Remove a if strictly dominated, or equal to a lower-index b.
-        remove = dominated & (~equal | (b_idx < a_idx))
-        keep[lo + a_idx[remove]] = False
+    C, n = instance.n_candidates, instance.n_targets
+    keep = np.ones(C, dtype=bool)
+    pos = instance.data > 0
+    cand = instance.entry_candidate[pos]
+    tgt = instance.indices[pos].astype(np.int64)
+    q = instance.data[pos]
+    if cand.size == 0:  # nothing positive: every candidate of a robot is equal to its first
+        keep[:] = False
+        keep[instance.offsets[:-1]] = True
+        return keep
+    robot = instance.robot_of
+    size = np.bincount(cand, minlength=C)
+    S = sp.csr_array((np.ones(cand.size, dtype=np.int64), (cand, robot[cand] * n + tgt)),
+                     shape=(C, instance.n_robots * n))
+    common = (S @ S.T).tocoo()
+    a, b, shared = common.row, common.col, common.data
+    # Candidates with no positive quality: their support is inside every other's.
+    empty = np.flatnonzero(size == 0)
+    if empty.size:
+        counts = instance.trajectory_counts[robot[empty]]
+        ea = np.repeat(empty, counts)
+        eb = concat_ranges(instance.offsets[robot[empty]], counts)
+        a, b = np.r_[a, ea], np.r_[b, eb]
+        shared = np.r_[shared, np.zeros(ea.size, dtype=shared.dtype)]
+    nest = (a != b) & (shared == size[a])
+    a, b = a[nest], b[nest]
+    if a.size == 0:
+        return keep
+    # Compare q_a <= q_b on supp(a): look up (b, t) for every entry (a, t).
+    start = np.searchsorted(cand, np.arange(C))
+    reps = size[a]
+    ent = concat_ranges(start[a], reps)
+    pair = np.repeat(np.arange(a.size), reps)
+    keys = cand * n + tgt                               # sorted: CSR order
+    found = np.searchsorted(keys, np.repeat(b, reps) * n + tgt[ent])
+    qa, qb = q[ent], q[found]
+    worse = np.bincount(pair, weights=(qa > qb), minlength=a.size) == 0   # q_a <= q_b
+    differ = np.bincount(pair, weights=(qa != qb), minlength=a.size) == 0
+    equal = worse & differ & (size[a] == size[b])
+    remove = worse & (~equal | (b < a))
+    keep[a[remove]] = False
     return keep
 
 
@@ -153,9 +170,9 @@ def _row_keys(instance: Instance) -> list[bytes]:
     return keys
 
 
-def interchangeable(instance: Instance) -> list[np.ndarray]:
+def interchangeable(instance: Instance, keys: list[bytes] | None = None) -> list[np.ndarray]:
     """Classes of robots with equal candidate sets (as sets of rows), by first robot."""
-    keys = _row_keys(instance)
+    keys = _row_keys(instance) if keys is None else keys
     offsets = instance.offsets
     classes: dict[frozenset, list[int]] = {}
     for j in range(instance.n_robots):
@@ -182,8 +199,8 @@ class Aggregation:
 
     @classmethod
     def apply(cls, instance: Instance, classes: list[np.ndarray] | None = None) -> "Aggregation":
-        classes = interchangeable(instance) if classes is None else classes
         keys = _row_keys(instance)
+        classes = interchangeable(instance, keys) if classes is None else classes
         offsets, indptr = instance.offsets, instance.indptr
         rep_rows, counts, mult, traj = [], [], [], []
         back: list[np.ndarray] = [np.zeros(0, dtype=np.int64)] * instance.n_robots
