@@ -13,15 +13,18 @@ the ones the pipeline's choices are *checked* on. Per instance, in one run and i
     site, y_i binary per demand point, ``y_i <= sum of the x_s covering i``,
     ``sum_s x_s = p``, ``max sum w_i y_i``, with only ``mip_rel_gap = 1e-9`` set;
 ``before``
-    ``ilp`` with the structure of this change switched off (``formulation="assignment"``,
-    ``dominance``, ``components``, ``aggregate``, ``incumbents`` all False): the pipeline
-    as it was;
+    the pipeline as it was: ``mgc/solvers/ilp.py`` of the ``--before`` commit (default
+    ``main``) loaded from git into its own module, run on the same instance in the same
+    process;
 ``ilp``
     ``ilp`` with its defaults.
 
 Once per instance (not repeated: they only say whether a part pays), ``ilp`` with one part
-switched off: ``no-dominance``, ``no-components``, ``no-aggregate``, ``no-incumbents``,
-``assignment`` (formulation forced), and ``threshold`` (forced).
+switched off or changed: ``no-dominance``, ``no-components``, ``no-aggregate``,
+``no-incumbents``, ``no-support``, ``heuristics`` (HiGHS's primal heuristics kept in the
+seeded MIP), ``assignment`` and ``threshold`` (formulation forced), each with a time limit
+of ``min(--limit, max(10 s, 4 x ilp's median time))`` (a variant at its limit is censored:
+its ratio is a lower bound).
 
 Every solve has ``--limit`` seconds (default 60). Reported: per family the geometric mean
 over instances of the per-instance time ratio (each instance's ratio is the median over the
@@ -29,7 +32,7 @@ rounds of the ratio measured within the round) and the spread (min and max of th
 per-round ratios). Ratios of censored times (a solve at the limit) are marked. These
 machines are shared and noisy (2 cores, other jobs running), which is why only ratios
 measured side by side are reported. Usage: ``python benchmarks/bench_exact_families.py
-[--repeat R] [--limit S] [--families a,b] [--quick]``.
+[--repeat R] [--limit S] [--families a,b] [--before COMMIT] [--quick]``.
 """
 
 from __future__ import annotations
@@ -53,11 +56,30 @@ from mgc.result import OPTIMALITY_TOLERANCE, relative_gap  # noqa: E402
 from mgc.solvers.formulation import build  # noqa: E402
 from mgc.solvers.highs import load_highspy  # noqa: E402
 
-BEFORE = {"formulation": "assignment", "dominance": False, "components": False,
-          "aggregate": False, "incumbents": False}
 VARIANTS = {"no-dominance": {"dominance": False}, "no-components": {"components": False},
             "no-aggregate": {"aggregate": False}, "no-incumbents": {"incumbents": False},
+            "no-support": {"support": False}, "heuristics": {"heuristics": True},
             "assignment": {"formulation": "assignment"}, "threshold": {"formulation": "threshold"}}
+
+
+def load_before(commit: str):
+    """``mgc/solvers/ilp.py`` of ``commit`` as a module of its own (the pipeline as it was)."""
+    import subprocess
+    import types
+
+    root = Path(__file__).resolve().parents[1]
+    source = subprocess.run(["git", "show", f"{commit}:mgc/solvers/ilp.py"], cwd=root,
+                            check=True, capture_output=True, text=True).stdout
+    sha = subprocess.run(["git", "rev-parse", commit], cwd=root, check=True,
+                         capture_output=True, text=True).stdout.strip()
+    module = types.ModuleType("ilp_before")
+    module.__dict__["__name__"] = "ilp_before"
+    sys.modules["ilp_before"] = module  # dataclasses look their module up
+    exec(compile(source, f"{commit}:mgc/solvers/ilp.py", "exec"), module.__dict__)
+    return module, sha
+
+
+BEFORE_MODULE = None
 
 
 def _highs(n_vars: int, cost: np.ndarray, lower: np.ndarray, upper: np.ndarray, A,
@@ -90,6 +112,7 @@ def _highs(n_vars: int, cost: np.ndarray, lower: np.ndarray, upper: np.ndarray, 
 
 
 def plain(inst: mgc.Instance, limit: float) -> dict[str, Any]:
+    inst = fresh(inst)
     t0 = time.perf_counter()
     f = build(inst, "assignment", reduce=False)
     out = _highs(f.n_vars, f.cost, f.col_lower, f.col_upper, f.A, f.row_lower, f.row_upper,
@@ -102,6 +125,7 @@ def mclp_model(inst: mgc.Instance, limit: float) -> dict[str, Any]:
     """The textbook MCLP model of an instance whose robots all share robot 0's sites."""
     import scipy.sparse as sp
 
+    inst = fresh(inst)
     t0 = time.perf_counter()
     p = inst.n_robots
     m = inst.n_trajectories(0)
@@ -120,16 +144,37 @@ def mclp_model(inst: mgc.Instance, limit: float) -> dict[str, Any]:
     return out
 
 
-def ilp(inst: mgc.Instance, limit: float, **options) -> dict[str, Any]:
-    r = mgc.solve(inst, method="ilp", time_limit=limit, **options)
+def fresh(inst: mgc.Instance) -> mgc.Instance:
+    """A copy without the cached facts (CSC view, shared targets...) an earlier solve built,
+    so that no solver of a round profits from another's work."""
+    import pickle
+
+    return pickle.loads(pickle.dumps(inst))
+
+
+def before(inst: mgc.Instance, limit: float) -> dict[str, Any]:
+    inst = fresh(inst)
+    r = BEFORE_MODULE.ilp(inst, time_limit=limit)
     assert r.objective == mgc.evaluate(inst, r.assignment)
     return {"seconds": r.seconds, "status": r.status.value, "objective": r.objective,
+            "bound": r.bound, "optimal": r.status is mgc.Status.OPTIMAL, "gap": r.gap}
+
+
+def ilp(inst: mgc.Instance, limit: float, **options) -> dict[str, Any]:
+    inst = fresh(inst)
+    r = mgc.solve(inst, method="ilp", time_limit=limit, **options)
+    assert r.objective == mgc.evaluate(inst, r.assignment)
+    st = r.stats
+    return {"seconds": r.seconds, "status": r.status.value, "objective": r.objective,
             "bound": r.bound, "optimal": r.status is mgc.Status.OPTIMAL, "gap": r.gap,
-            "formulation": r.stats.get("formulation"),
-            "components": r.stats.get("reductions", {}).get("components"),
-            "dominated": r.stats.get("reductions", {}).get("dominated_candidates"),
-            "aggregated_robots": r.stats.get("aggregated_robots"),
-            "incumbents": r.stats.get("incumbents")}
+            "formulation": st.get("formulation") if "variables" in st else "no MIP",
+            "components": (f"{st.get('mip_components')} ({st.get('components_closed_by_bound') or 0}"
+                           " closed by B(w))" if st.get("mip_components") else "-"),
+            "dominated": st.get("dominated_candidates"), "kept": st.get("kept_candidates"),
+            "aggregated_robots": st.get("aggregated_robots"),
+            "incumbents": st.get("incumbents"), "phases": {
+                k: st.get(k) for k in ("lp_seconds", "local_search_seconds", "lp_round_seconds",
+                                       "support_mip_seconds", "mip_seconds", "nodes")}}
 
 
 def geomean(values: list[float]) -> float:
@@ -137,14 +182,15 @@ def geomean(values: list[float]) -> float:
 
 
 def run_instance(entry: dict, inst: mgc.Instance, repeat: int, limit: float) -> dict[str, Any]:
-    solvers = {"plain": lambda: plain(inst, limit), "before": lambda: ilp(inst, limit, **BEFORE),
+    solvers = {"plain": lambda: plain(inst, limit), "before": lambda: before(inst, limit),
                "ilp": lambda: ilp(inst, limit)}
     if entry["family"] == "mclp":
         solvers["mclp"] = lambda: mclp_model(inst, limit)
     rounds: list[dict[str, Any]] = []
     for _ in range(repeat):
         rounds.append({name: solve() for name, solve in solvers.items()})
-    variants = {name: ilp(inst, limit, **opts) for name, opts in VARIANTS.items()}
+    cap = min(limit, max(10.0, 4 * statistics.median(r["ilp"]["seconds"] for r in rounds)))
+    variants = {name: ilp(inst, cap, **opts) for name, opts in VARIANTS.items()}
     ref = max(r["ilp"]["objective"] for r in rounds)
     for rnd in rounds:  # every proven optimum must agree
         for name, res in rnd.items():
@@ -175,6 +221,7 @@ def summarise(rows: list[dict]) -> dict[str, Any]:
             per = [r["variants"][v]["seconds"] / statistics.median(x["ilp"]["seconds"] for x in r["rounds"])
                    for r in mine]
             out[f"{v}/ilp"] = geomean(per)
+            out[f"{v}_censored"] = sum(not r["variants"][v]["optimal"] for r in mine)
         out["ilp_optimal"] = sum(all(x["ilp"]["optimal"] for x in r["rounds"]) for r in mine)
         out["plain_optimal"] = sum(all(x["plain"]["optimal"] for x in r["rounds"]) for r in mine)
         fams[fam] = out
@@ -200,9 +247,11 @@ def table(rows: list[dict], fams: dict[str, Any], repeat: int, limit: float) -> 
               "its time / ilp's (above 1: the part pays on that family).", "",
               "| family | " + " | ".join(VARIANTS) + " |", "|---|" + "---|" * len(VARIANTS)]
     for fam, f in fams.items():
-        lines.append(f"| {fam} | " + " | ".join(f"{f[f'{v}/ilp']:.2f}" for v in VARIANTS) + " |")
+        lines.append(f"| {fam} | " + " | ".join(
+            f"{f[f'{v}/ilp']:.2f}" + (f" ({f[f'{v}_censored']} at limit)" if f[f'{v}_censored'] else "")
+            for v in VARIANTS) + " |")
     lines += ["", "| family | instance | k | candidates | n | plain s | before s | ilp s | "
-              "MCLP model s | ilp status | formulation | components | dominated | aggregated |",
+              "MCLP model s | ilp status | formulation | MIP components | dominated | aggregated |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         med = {name: statistics.median(x[name]["seconds"] for x in r["rounds"])
@@ -214,7 +263,7 @@ def table(rows: list[dict], fams: dict[str, Any], repeat: int, limit: float) -> 
         lines.append(f"| {r['family']} | {r['name']} | {r['k']} | {r['candidates']} | {r['n']} | "
                      f"{med['plain']:.3g}{star['plain']} | {med['before']:.3g}{star['before']} | "
                      f"{med['ilp']:.3g}{star['ilp']} | {mc} | {last['status']} | "
-                     f"{last['formulation']} | {last['components']} | {last['dominated']} | "
+                     f"{last['formulation']} | {last['components']} | {last['dominated'] or 0} | "
                      f"{last['aggregated_robots'] or 0} |")
     lines += ["", "Times are medians of the rounds; * = not proven optimal within the limit in "
               "some round (its time is the limit: the ratio is censored)."]
@@ -224,12 +273,16 @@ def table(rows: list[dict], fams: dict[str, Any], repeat: int, limit: float) -> 
 def main(argv: list[str]) -> int:
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
     limit = float(argv[argv.index("--limit") + 1]) if "--limit" in argv else 60.0
+    global BEFORE_MODULE
+    commit = argv[argv.index("--before") + 1] if "--before" in argv else "main"
+    BEFORE_MODULE, before_sha = load_before(commit)
     chosen = argv[argv.index("--families") + 1].split(",") if "--families" in argv else None
     loaded = load_family(chosen)
     if "--quick" in argv:
         loaded = [(e, i) for e, i in loaded if i.n_candidates * max(i.n_targets, 1) <= 200 * 200]
     mgc.solve(loaded[0][1], method="ilp")  # compile and load once, outside every timing
     plain(loaded[0][1], limit)
+    before(loaded[0][1], limit)
     rows = []
     for entry, inst in loaded:
         rows.append(run_instance(entry, inst, repeat, limit))
@@ -244,7 +297,8 @@ def main(argv: list[str]) -> int:
             all(x["ilp"]["optimal"] and x["ilp"]["seconds"] <= 60 for x in r["rounds"])
             for r in rows if r["family"] == "overlap" and r["k"] == 100],
     }
-    write("exact_families", {"repeat": repeat, "limit": limit, "optimality_tolerance": OPTIMALITY_TOLERANCE,
+    write("exact_families", {"repeat": repeat, "limit": limit, "before_commit": before_sha,
+                             "optimality_tolerance": OPTIMALITY_TOLERANCE,
                              "families": fams, "goals": goals, "rows": rows},
           table(rows, fams, repeat, limit))
     return 0

@@ -42,7 +42,7 @@ from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
 from mgc.solvers.formulation import KINDS, Formulation, build, model_nonzeros
 from mgc.solvers.greedy import greedy
 from mgc.solvers.highs import BackendAnswer, check_options
-from mgc.solvers.local_search import local_search
+from mgc.solvers.local_search import local_search, non_oblivious_local_search
 from mgc.solvers.lp import backend, choose_lp_options, relaxation
 from mgc.solvers.reductions import Aggregation, split, undominated
 from mgc.solvers.reductions import components as find_components
@@ -58,6 +58,13 @@ FormulationKind = Literal["auto", "assignment", "threshold"]
 
 #: The formulation choices (``"auto"``: :func:`choose_formulation`).
 FORMULATIONS = ("auto", *KINDS)
+
+#: HiGHS options of a MIP seeded with the incumbent (unless ``heuristics=True``): its primal
+#: heuristics off, since the incumbent is already LP-round, local search and the support
+#: MIP's best; branch and bound still finds any better solution. Measured per family in
+#: ``benchmarks/results/exact_families.md`` (the ``heuristics`` column).
+SEEDED_MIP_OPTIONS: dict[str, Any] = {"mip_heuristic_effort": 0.0,
+                                      "mip_heuristic_run_feasibility_jump": False}
 
 #: An LP value above this counts as "in the LP's support" for the support MIP.
 SUPPORT_THRESHOLD = 1e-6
@@ -133,6 +140,7 @@ class _Run:
     excluded_bound: float = -np.inf                      # best bound of a removed candidate
     mip: _MipAnswer | None = None
     aggregation: Aggregation | None = None               # interchangeable robots merged
+    heuristics: bool = True                              # HiGHS's primal heuristics when seeded
     incumbents: dict[str, float] = field(default_factory=dict)  # heuristic -> its value
 
     def remaining(self, share: float = 1.0) -> float | None:
@@ -170,7 +178,10 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
     form = build(model, kind, multiplicity=multiplicity)
     run.phases["formulation"] = kind
     solve = backend(run.backend)
-    kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": run.options}
+    options = run.options
+    if start is not None and not run.heuristics:
+        options = {**SEEDED_MIP_OPTIONS, **(run.options or {})}  # the caller's options win
+    kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": options}
     if start is not None:
         kwargs["start"] = (form.point_from(sub, restriction.forward(start)) if agg is None
                            else _aggregated_point(form, agg, start))
@@ -240,6 +251,16 @@ def _local_search_incumbent(run: _Run) -> None:
     run.phases["local_search_seconds"] = time.perf_counter() - t1
 
 
+def _non_oblivious_incumbent(run: _Run) -> None:
+    """The non-oblivious (Filmus-Ward) local search from greedy, polished on f (``best``'s)."""
+    assert run.seed is not None
+    t1 = time.perf_counter()
+    found = non_oblivious_local_search(run.instance, start=run.seed, polish=True,
+                                       time_limit=run.remaining(0.1))
+    run.offer(np.asarray(found.assignment), "non-oblivious-local-search+polish")
+    run.phases["non_oblivious_seconds"] = time.perf_counter() - t1
+
+
 def _lp_round_incumbent(run: _Run) -> None:
     """``lp-round`` on the LP already solved (conditional expectations from its s), then
     local search from it: the rest of ``best``'s incumbents, without a second LP."""
@@ -278,20 +299,32 @@ def _support_incumbent(run: _Run) -> None:
     run.offer(found.assignment)
 
 
-def _lagrangian_fixing(run: _Run) -> None:
-    """Remove the candidates whose Lagrangian bound falls below the incumbent.
+def _lagrangian_fixing(run: _Run, dominance: bool = False) -> None:
+    """Remove the candidates whose Lagrangian bound falls below the incumbent (and, with
+    ``dominance``, the dominated ones: :func:`mgc.solvers.reductions.undominated`).
 
     Forcing candidate c on robot j costs at most ``max_x gain_j(x | w) - gain(c | w)`` of the
     bound B(w); a candidate whose bound falls below the incumbent is in no better assignment.
+    A dominated candidate c (``q_c <= q_c'`` target by target, c' of the same robot) has
+    ``gain(c | w) <= gain(c' | w)``, so its dominator survives the fixing whenever it does:
+    some optimal assignment avoids both kinds of removed candidates, and only the fixed
+    ones need their bound (``excluded_bound``) kept beside the MIP's.
     """
     assert run.lp is not None and run.lp.bound is not None and run.best is not None
     inst = run.instance
     gains = marginal_gains(inst, run.lp.certificate)
     cand_bound = run.lp.bound - (robot_best_gains(inst, gains)[inst.robot_of] - gains)
-    keep = cand_bound >= run.best_value - 1e-12 * abs(run.best_value)
-    keep[inst.candidates_of(run.best)] = True
+    fixed = cand_bound < run.best_value - 1e-12 * abs(run.best_value)
+    fixed[inst.candidates_of(run.best)] = False
+    keep = ~fixed
+    if dominance:
+        undom = undominated(inst)
+        run.phases["dominated_candidates"] = int((keep & ~undom).sum())
+        keep &= undom
+        keep[inst.candidates_of(run.best)] = True
+    if fixed.any():
+        run.excluded_bound = float(cand_bound[fixed].max())
     if (~keep).any():
-        run.excluded_bound = float(cand_bound[~keep].max())
         run.work = Restriction.apply(inst, keep)
     run.phases["kept_candidates"] = int(keep.sum())
 
@@ -461,69 +494,54 @@ class _Plan:
     components: bool
     aggregate: bool
     incumbents: bool
+    support: bool
+    heuristics: bool
 
 
 def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
-    """The pipeline of the module docstring on one (reduced) instance."""
-    run = _Run(instance, plan.backend, plan.formulation, plan.options, time_limit)
+    """The pipeline of the module docstring; each step only while the gap is open."""
+    run = _Run(instance, plan.backend, plan.formulation, plan.options, time_limit,
+               heuristics=plan.heuristics)
     _greedy_seed(run)
-    if plan.incumbents:
-        _local_search_incumbent(run)
     if plan.aggregate:
         agg = Aggregation.apply(instance)
         if agg.useful:
-            run.aggregation = agg
+            run.aggregation = agg.without_dominated() if plan.dominance else agg
             run.phases["aggregated_robots"] = instance.n_robots - len(agg.classes)
-    if plan.fixing and run.aggregation is None and _lp_bound(run):
-        if plan.incumbents:
-            _lp_round_incumbent(run)
-        _support_incumbent(run)
-        _lagrangian_fixing(run)
+            run.phases["dominated_candidates"] = agg.instance.n_candidates \
+                - run.aggregation.instance.n_candidates
+    lp_ok = plan.fixing and run.aggregation is None and _lp_bound(run)
+    if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
+        _local_search_incumbent(run)
+        if time_limit is not None:  # the rest of best's incumbents: never less than best
+            _non_oblivious_incumbent(run)
+            if lp_ok:
+                _lp_round_incumbent(run)
+    if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:
+        if plan.support:
+            _support_incumbent(run)
+        _lagrangian_fixing(run, plan.dominance)
     _final_mip(run, plan.warm_start, plan.components)
     return _assemble(run, plan.method, plan.fixing)
-
-
-def _reduced(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
-    """Dominated candidates out (the optimum is kept), :func:`_core` on the rest, and the
-    answer mapped back and re-evaluated on the original instance."""
-    t0 = time.perf_counter()
-    keep = undominated(instance)
-    removed = int((~keep).sum())
-    if not removed:
-        r = _core(instance, plan, time_limit)
-        return r.replace(stats={**r.stats, "dominated_candidates": 0})
-    work = Restriction.apply(instance, keep)
-    left = None if time_limit is None else max(1e-3, time_limit - (time.perf_counter() - t0))
-    r = _core(work.instance, plan, left)
-    assignment = work.invert(r.assignment)
-    objective = evaluate(instance, assignment)
-    bound = max(r.bound, objective)
-    status, limit = r.status, r.limit
-    if status is Status.OPTIMAL and relative_gap(objective, bound) > OPTIMALITY_TOLERANCE:
-        status = Status.APPROXIMATE  # the same trajectories, so the same value: defensive
-    return r.replace(assignment=tuple(int(a) for a in assignment), objective=objective,
-                     bound=bound, status=status, limit=limit,
-                     seconds=time.perf_counter() - t0,
-                     message=f"{r.message}; {removed} dominated candidates removed first",
-                     stats={**r.stats, "dominated_candidates": removed})
 
 
 def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: float | None,
          formulation: str, warm_start: bool, fixing: bool,
          options: dict[str, Any] | None, dominance: bool = False, components: bool = False,
-         aggregate: bool = False, incumbents: bool = False) -> Result:
+         aggregate: bool = False, incumbents: bool = False, support: bool = True,
+         heuristics: bool = True) -> Result:
     plan = _Plan(method, backend_name, check_choice("formulation", formulation, FORMULATIONS),
-                 warm_start, fixing, options, dominance, components, aggregate, incumbents)
+                 warm_start, fixing, options, dominance, components, aggregate, incumbents,
+                 support, heuristics)
     check_options(options)  # HiGHS options, whichever path (cvxpy's MIP solver is HiGHS)
-    if not dominance:
-        return _core(instance, plan, time_limit)
-    return _reduced(instance, plan, time_limit)
+    return _core(instance, plan, time_limit)
 
 
 def ilp(instance: Instance, *, time_limit: float | None = None,
         formulation: FormulationKind = "auto", warm_start: bool = True, fixing: bool = True,
         dominance: bool = True, components: bool = True, aggregate: bool = True,
-        incumbents: bool = True, options: dict[str, Any] | None = None) -> Result:
+        incumbents: bool = True, support: bool = True, heuristics: bool = False,
+        options: dict[str, Any] | None = None) -> Result:
     """Exact optimum with HiGHS (branch and cut), after structural and LP-guided reductions.
 
     Structure first (:mod:`mgc.solvers.reductions`; each preserves the optimum):
@@ -549,7 +567,8 @@ def ilp(instance: Instance, *, time_limit: float | None = None,
     """
     return _ilp(instance, "ilp", "highs", time_limit=time_limit, formulation=formulation,
                 warm_start=warm_start, fixing=fixing, options=options, dominance=dominance,
-                components=components, aggregate=aggregate, incumbents=incumbents)
+                components=components, aggregate=aggregate, incumbents=incumbents,
+                support=support, heuristics=heuristics)
 
 
 def ilp_cvxpy(instance: Instance, *, time_limit: float | None = None,
@@ -583,7 +602,10 @@ METHODS = (
                         "dominance": "remove candidates dominated by another of the same robot",
                         "components": "solve robots that share no target separately",
                         "aggregate": "merge robots with equal candidate sets (MCLP model)",
-                        "incumbents": "local search and lp-round incumbents before the MIP"}),
+                        "incumbents": "local search and lp-round incumbents before the MIP",
+                        "support": "the MIP over the LP's support, for an incumbent",
+                        "heuristics": "keep HiGHS's primal heuristics in a MIP seeded with the "
+                                      "incumbent (default: off)"}),
     Method("ilp-cvxpy", ilp_cvxpy, "exact", GUARANTEE,
            "the same model through cvxpy (HiGHS), without reductions: an independent "
            "cross-check", option_help=_OPTIONS),

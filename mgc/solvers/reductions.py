@@ -25,7 +25,8 @@ a reduction can only cost time, never correctness of the reported objective.
     ``sum_c n_c = min(p, r)`` (the maximal covering location model): choosing a row twice is
     never better than choosing an unused one (f is monotone), so distinct rows lose nothing,
     and the p! relabellings of every solution collapse into one. :meth:`Aggregation.expand`
-    maps the chosen rows back to one trajectory per robot.
+    maps the chosen rows back to one trajectory per robot; rows dominated within their class
+    can go too (:meth:`Aggregation.without_dominated`).
 
 References: dominance and symmetry in integer programming, e.g. F. Margot, "Symmetry in
 integer linear programming", in 50 Years of Integer Programming (2010) 647-686,
@@ -44,16 +45,22 @@ from scipy.sparse.csgraph import connected_components
 from mgc._csr import concat_ranges
 from mgc.instance import Instance
 
-__all__ = ["undominated", "components", "split", "Part", "Aggregation", "interchangeable"]
+__all__ = ["undominated", "dominators", "components", "split", "Part", "Aggregation", "interchangeable"]
 
 
 # ---------------------------------------------------------------------- dominance
 def undominated(instance: Instance) -> np.ndarray:
-    """Keep mask (one bool per candidate): False for a candidate dominated by another of its
+    """Keep mask (see :func:`dominators`)."""
+    return dominators(instance)[0]
+
+
+def dominators(instance: Instance) -> tuple[np.ndarray, np.ndarray]:
+    """``(keep, rep)``: the keep mask (one bool per candidate): False for a candidate dominated by another of its
     robot (see the module docstring); of equal candidates the lowest index is kept.
 
     Every robot keeps at least one candidate (domination is a preorder: some maximal
-    candidate survives). Vectorised: the pairs of one robot's candidates whose supports nest
+    candidate survives); ``rep[c]`` is a kept candidate of c's robot that dominates or
+    equals c (c itself when kept). Vectorised: the pairs of one robot's candidates whose supports nest
     come from one sparse product (columns keyed by (robot, target)), then their qualities
     are compared entry by entry.
     """
@@ -63,10 +70,11 @@ def undominated(instance: Instance) -> np.ndarray:
     cand = instance.entry_candidate[pos]
     tgt = instance.indices[pos].astype(np.int64)
     q = instance.data[pos]
+    rep = np.arange(C)
     if cand.size == 0:  # nothing positive: every candidate of a robot is equal to its first
         keep[:] = False
         keep[instance.offsets[:-1]] = True
-        return keep
+        return keep, instance.offsets[:-1][instance.robot_of]
     robot = instance.robot_of
     size = np.bincount(cand, minlength=C)
     S = sp.csr_array((np.ones(cand.size, dtype=np.int64), (cand, robot[cand] * n + tgt)),
@@ -84,7 +92,7 @@ def undominated(instance: Instance) -> np.ndarray:
     nest = (a != b) & (shared == size[a])
     a, b = a[nest], b[nest]
     if a.size == 0:
-        return keep
+        return keep, rep
     # Compare q_a <= q_b on supp(a): look up (b, t) for every entry (a, t).
     start = np.searchsorted(cand, np.arange(C))
     reps = size[a]
@@ -98,7 +106,13 @@ def undominated(instance: Instance) -> np.ndarray:
     equal = worse & differ & (size[a] == size[b])
     remove = worse & (~equal | (b < a))
     keep[a[remove]] = False
-    return keep
+    first = np.unique(a[remove], return_index=True)[1]
+    rep[a[remove][first]] = b[remove][first]
+    while True:  # follow the chains (no cycles: each step is strictly better or lower-index)
+        nxt = rep[rep]
+        if np.array_equal(nxt, rep):
+            return keep, rep
+        rep = nxt
 
 
 # ---------------------------------------------------------------------- components
@@ -170,8 +184,29 @@ def _row_keys(instance: Instance) -> list[bytes]:
     return keys
 
 
+def _may_repeat(instance: Instance) -> bool:
+    """Could two robots have equal candidate sets? (A cheap necessary test: the sorted
+    (row sum, row size) lists of two robots must be equal.)"""
+    positive = np.where(instance.data > 0, instance.data, 0.0)
+    rows = instance.entry_candidate
+    total = np.bincount(rows, weights=positive, minlength=instance.n_candidates)
+    size = np.bincount(rows, weights=instance.data > 0, minlength=instance.n_candidates)
+    order = np.lexsort((size, total, instance.robot_of))
+    seen = set()
+    offsets = instance.offsets
+    for j in range(instance.n_robots):
+        part = order[offsets[j]:offsets[j + 1]]
+        sig = np.unique(np.c_[total[part], size[part]], axis=0).tobytes()  # as a set
+        if sig in seen:
+            return True
+        seen.add(sig)
+    return False
+
+
 def interchangeable(instance: Instance, keys: list[bytes] | None = None) -> list[np.ndarray]:
     """Classes of robots with equal candidate sets (as sets of rows), by first robot."""
+    if keys is None and not _may_repeat(instance):
+        return [np.array([j], dtype=np.int64) for j in range(instance.n_robots)]
     keys = _row_keys(instance) if keys is None else keys
     offsets = instance.offsets
     classes: dict[frozenset, list[int]] = {}
@@ -199,8 +234,15 @@ class Aggregation:
 
     @classmethod
     def apply(cls, instance: Instance, classes: list[np.ndarray] | None = None) -> "Aggregation":
+        classes = interchangeable(instance) if classes is None else classes
+        if all(c.size == 1 for c in classes):  # nothing to merge: every robot its own class
+            order = [int(c[0]) for c in classes]
+            ident = [np.arange(instance.n_trajectories(j), dtype=np.int64) for j in order]
+            if order == list(range(instance.n_robots)):
+                return cls(instance, instance, tuple(classes),
+                           np.ones(len(classes), dtype=np.int64),
+                           tuple(t[None, :] for t in ident), tuple(ident))
         keys = _row_keys(instance)
-        classes = interchangeable(instance, keys) if classes is None else classes
         offsets, indptr = instance.offsets, instance.indptr
         rep_rows, counts, mult, traj = [], [], [], []
         back: list[np.ndarray] = [np.zeros(0, dtype=np.int64)] * instance.n_robots
@@ -232,6 +274,30 @@ class Aggregation:
                                 sub_offsets, instance.n_targets, name=instance.name)
         return cls(instance, sub, tuple(classes), np.asarray(mult, dtype=np.int64), tuple(traj),
                    tuple(back))
+
+    def without_dominated(self) -> "Aggregation":
+        """The same aggregation without the rows dominated within their class
+        (:func:`undominated` on :attr:`instance`). A set of rows containing a dominated row
+        is worth no more than the set with that row swapped for its dominator (or dropped,
+        when the dominator is in the set, and an unused row added), so the best choice of
+        ``min(p, r')`` of the r' rows left is still optimal."""
+        keep, rep = dominators(self.instance)
+        if keep.all():
+            return self
+        sub, kept = self.instance.restrict(keep)
+        mult = np.minimum(self.multiplicity, sub.trajectory_counts)
+        new_index = []
+        offs = self.instance.offsets
+        for K in range(len(self.classes)):
+            table = np.full(int(self.instance.n_trajectories(K)), -1, dtype=np.int64)
+            table[kept[K]] = np.arange(kept[K].size)
+            new_index.append(table[rep[offs[K]:offs[K + 1]] - offs[K]])  # a removed row: its dominator's
+        traj = tuple(t[:, kept[K]] for K, t in enumerate(self.row_trajectory))
+        back = list(self.trajectory_row)
+        for K, members in enumerate(self.classes):
+            for j in members:
+                back[j] = new_index[K][self.trajectory_row[j]]
+        return Aggregation(self.original, sub, self.classes, mult, traj, tuple(back))
 
     @property
     def useful(self) -> bool:

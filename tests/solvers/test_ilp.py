@@ -43,7 +43,8 @@ def test_fixing_removes_candidates_and_stays_exact(seed):
     # dense footprints: the LP is fractional, fixing has work to do
     inst = geometric(8, 9, 60, motion="radial", samples=1, c=1.0, rng=seed, area_per_robot=6.0,
                      radius=3.0)
-    piped = mgc.solve(inst, method="ilp")
+    # no incumbents beyond greedy's, no support MIP: the gap is open when fixing runs
+    piped = mgc.solve(inst, method="ilp", incumbents=False, support=False)
     direct = mgc.solve(inst, method="ilp", fixing=False)
     assert piped.status is mgc.Status.OPTIMAL
     assert piped.objective == pytest.approx(direct.objective, abs=1e-9)

@@ -14,7 +14,8 @@ import mgc
 from mgc.result import OPTIMALITY_TOLERANCE, status_problems
 from mgc.solvers.formulation import build, model_nonzeros
 from mgc.solvers.ilp import choose_formulation
-from mgc.solvers.reductions import Aggregation, components, interchangeable, split, undominated
+from mgc.solvers.reductions import (Aggregation, components, dominators, interchangeable, split,
+                                    undominated)
 from mgc.testing import instances
 
 OFF = {"dominance": False, "components": False, "aggregate": False, "incumbents": False,
@@ -70,8 +71,11 @@ def _naive_undominated(inst: mgc.Instance) -> np.ndarray:
 
 @given(structured())
 def test_undominated_matches_the_definition_and_keeps_the_optimum(inst):
-    keep = undominated(inst)
-    assert keep.tolist() == _naive_undominated(inst).tolist()
+    keep, rep = dominators(inst)
+    assert keep.tolist() == undominated(inst).tolist() == _naive_undominated(inst).tolist()
+    Q = inst.qualities.toarray()
+    assert keep[rep].all() and (inst.robot_of[rep] == inst.robot_of).all()
+    assert (Q[rep] >= Q).all()
     sub, kept = inst.restrict(keep)  # every robot keeps one (restrict raises otherwise)
     opt = mgc.solve(inst, method="brute-force").objective
     assert mgc.solve(sub, method="brute-force").objective == pytest.approx(opt, abs=1e-12)
@@ -103,9 +107,11 @@ def test_components_share_no_target_and_values_add_up(inst):
         assert total == pytest.approx(mgc.evaluate(inst, a), rel=1e-12, abs=1e-12)
 
 
-@given(structured())
-def test_aggregation_maps_back_and_forth(inst):
+@given(structured(), st.booleans())
+def test_aggregation_maps_back_and_forth(inst, trim):
     agg = Aggregation.apply(inst)
+    if trim:
+        agg = agg.without_dominated()
     assert sum(c.size for c in agg.classes) == inst.n_robots
     covers = _covers(inst)
 
@@ -167,6 +173,12 @@ def test_identical_robots_are_aggregated_and_solved_as_mclp():
     assert r.stats["aggregated_robots"] == 2
     assert r.objective == pytest.approx(mgc.solve(inst, method="brute-force").objective)
     assert r.stats["formulation"] == "threshold"  # integer levels: the smaller model
+    # a dominated site and an equal copy: dropped from the class, the optimum kept
+    trimmed = sites + [{t: q / 2 for t, q in sites[0].items()}, dict(sites[1])]
+    dom = mgc.Instance.from_covers([trimmed, trimmed[::-1], trimmed], n_targets=12)
+    r = mgc.solve(dom, method="ilp")
+    assert r.stats["dominated_candidates"] == 1 and r.status is mgc.Status.OPTIMAL  # the copy: one row
+    assert r.objective == pytest.approx(mgc.solve(dom, method="brute-force").objective)
     # more robots than distinct sites: every site taken, the others duplicate one
     few = mgc.Instance.from_covers([sites[:2]] * 4, n_targets=12)
     r = mgc.solve(few, method="ilp")
