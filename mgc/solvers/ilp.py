@@ -677,6 +677,8 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
             run.phases["dominated_candidates"] = agg.instance.n_candidates \
                 - run.aggregation.instance.n_candidates
     lp_ok = plan.fixing and run.aggregation is None and _lp_bound(run)
+    if lp_ok and plan.support and run.gap() > OPTIMALITY_TOLERANCE:
+        _support_incumbent(run)
     if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
         _local_search_incumbent(run)
         if time_limit is not None:  # the rest of best's incumbents: never less than best
@@ -684,8 +686,6 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
             if lp_ok:
                 _lp_round_incumbent(run)
     if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:
-        if plan.support:
-            _support_incumbent(run)
         _lagrangian_fixing(run, plan.dominance)
     _final_mip(run, plan.warm_start, plan.components)
     return _assemble(run, plan.method, plan.fixing)

@@ -185,26 +185,33 @@ def _row_keys(instance: Instance) -> list[bytes]:
 
 
 def _may_repeat(instance: Instance) -> bool:
-    """Could two robots have equal candidate sets? (A cheap necessary test: the sorted
-    (row sum, row size) lists of two robots must be equal.)"""
-    positive = np.where(instance.data > 0, instance.data, 0.0)
+    """Could two robots that see something have equal candidate sets? A cheap necessary
+    test: a hash of the set of (row sum, row size) of each robot's non-empty rows, summed in
+    sorted order (equal sets give bit-equal sums); a collision only costs the exact test."""
+    positive = instance.data > 0
     rows = instance.entry_candidate
-    total = np.bincount(rows, weights=positive, minlength=instance.n_candidates)
-    size = np.bincount(rows, weights=instance.data > 0, minlength=instance.n_candidates)
-    order = np.lexsort((size, total, instance.robot_of))
-    seen = set()
-    offsets = instance.offsets
-    for j in range(instance.n_robots):
-        part = order[offsets[j]:offsets[j + 1]]
-        sig = np.unique(np.c_[total[part], size[part]], axis=0).tobytes()  # as a set
-        if sig in seen:
-            return True
-        seen.add(sig)
-    return False
+    total = np.bincount(rows, weights=np.where(positive, instance.data, 0.0),
+                        minlength=instance.n_candidates)
+    size = np.bincount(rows, weights=positive, minlength=instance.n_candidates)
+    robot = instance.robot_of
+    order = np.lexsort((size, total, robot))
+    r, t, z = robot[order], total[order], size[order]
+    first = np.ones(r.size, dtype=bool)
+    first[1:] = (r[1:] != r[:-1]) | (t[1:] != t[:-1]) | (z[1:] != z[:-1])
+    sel = first & (t > 0)
+    mix = np.sin(t[sel] * 12.9898 + z[sel] * 78.233) * 43758.5453
+    k = instance.n_robots
+    h = np.bincount(r[sel], weights=mix, minlength=k)
+    count = np.bincount(r[sel], minlength=k)
+    seen = count > 0
+    pairs = np.c_[h[seen], count[seen]]
+    return bool(np.unique(pairs, axis=0).shape[0] < pairs.shape[0])
 
 
 def interchangeable(instance: Instance, keys: list[bytes] | None = None) -> list[np.ndarray]:
-    """Classes of robots with equal candidate sets (as sets of rows), by first robot."""
+    """Classes of robots with equal candidate sets (as sets of rows), by first robot; a robot
+    that sees nothing (every row empty) may be left a class of its own (merging it gains
+    nothing)."""
     if keys is None and not _may_repeat(instance):
         return [np.array([j], dtype=np.int64) for j in range(instance.n_robots)]
     keys = _row_keys(instance) if keys is None else keys
@@ -301,8 +308,12 @@ class Aggregation:
 
     @property
     def useful(self) -> bool:
-        """Does some class merge two or more robots?"""
-        return any(c.size > 1 for c in self.classes)
+        """Does some class merge two or more robots that can see something? (Robots whose
+        trajectories all see nothing are interchangeable too, but worth nothing.)"""
+        offsets, indptr = self.instance.offsets, self.instance.indptr
+        return any(c.size > 1 and bool(np.any(self.instance.data[indptr[offsets[K]]:
+                                                                 indptr[offsets[K + 1]]] > 0))
+                   for K, c in enumerate(self.classes))
 
     def expand(self, chosen: np.ndarray) -> np.ndarray:
         """An assignment of the original from ``chosen`` (a bool per row of :attr:`instance`,

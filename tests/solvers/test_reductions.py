@@ -121,7 +121,7 @@ def test_aggregation_maps_back_and_forth(inst, trim):
     classes = interchangeable(inst)
     for members in classes:
         assert all(rows(j) == rows(members[0]) for j in members)
-    firsts = [rows(c[0]) for c in classes]
+    firsts = [rows(c[0]) for c in classes if rows(c[0]) != {()}]  # robots that see something
     assert all(a != b for i, a in enumerate(firsts) for b in firsts[i + 1:])
     rng = np.random.default_rng(1)
     for _ in range(5):

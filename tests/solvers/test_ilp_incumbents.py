@@ -1,0 +1,32 @@
+"""A time-limited ``ilp`` whose MIPs find nothing still returns at least what ``best`` finds:
+it computes best's incumbents (local search, the non-oblivious search, lp-round and local
+search from it) from the same greedy start and LP."""
+
+from __future__ import annotations
+
+import pytest
+
+import mgc
+import mgc.solvers.ilp as ilp_module
+from mgc.solvers.highs import BackendAnswer
+
+
+def _nothing(run, restriction, *, time_limit, start, options=None):
+    form = ilp_module.build(restriction.instance, "assignment")
+    ans = BackendAnswer(raw_status="kTimeLimit", limit="time", finished=False, values=None,
+                        row_duals=None, objective=None, dual_bound=None, build_seconds=0.0,
+                        solve_seconds=0.0, stats={"highs_message": "Time limit reached"})
+    return ilp_module._MipAnswer(ans, form, None, [])
+
+
+@pytest.mark.parametrize("path", ["random/k50-m10-n500.json", "random/k20-m5-n100.json",
+                                  "geometric/dense-k20-m9-n200.json.gz"])
+def test_time_limited_ilp_is_never_below_best(monkeypatch, path):
+    inst = mgc.load(f"instances/{path}")
+    best = mgc.solve(inst, method="best")
+    monkeypatch.setattr(ilp_module, "_mip", _nothing)
+    r = mgc.solve(inst, method="ilp", time_limit=60.0)
+    assert r.objective >= best.objective
+    assert r.bound >= r.objective
+    if r.status is not mgc.Status.OPTIMAL:
+        assert r.status is mgc.Status.FEASIBLE and r.limit == "time"
