@@ -5,17 +5,31 @@
     one state (:class:`_Run`):
 
     1. :func:`_greedy_seed` -- greedy's assignment is the first incumbent and its bound the
-       first proven upper bound;
+       first proven upper bound; robots with equal candidate sets are detected
+       (:class:`~mgc.solvers.reductions.Aggregation`): when some are interchangeable, the
+       LP steps are skipped and the final MIP is the aggregated (MCLP) model, without the
+       p! relabellings of each solution and without dominated rows;
     2. :func:`_lp_bound` -- the LP relaxation (:mod:`mgc.solvers.lp`): a certified bound
        B(w), its duals w and the fractional s;
     3. :func:`_support_incumbent` -- the MIP restricted to the LP's support (usually tiny),
        for a strong incumbent;
-    4. :func:`_lagrangian_fixing` -- candidate c of robot j is removed when
+    4. incumbents while the gap is open: local search from the incumbent and, under a time
+       limit, the rest of ``best``'s (the non-oblivious search, lp-round from the LP's s and
+       local search from it), so a time-limited ``ilp`` is never below ``best``;
+    5. :func:`_lagrangian_fixing` -- candidate c of robot j is removed when
        ``B(w) - (max_x gain_j(x | w) - gain(c | w))`` is below the incumbent, since every
-       assignment using c is then worth less;
-    5. :func:`_final_mip` -- the MIP over what is left, seeded with the incumbent, unless the
-       incumbent already meets the bound;
-    6. :func:`_assemble` -- the :class:`~mgc.Result`.
+       assignment using c is then worth less; dominated candidates go too;
+    6. :func:`_final_mip` -- the MIP over what is left, seeded with the incumbent (HiGHS's
+       primal heuristics off: :data:`SEEDED_MIP_OPTIONS`), unless the incumbent already
+       meets the bound; when what is left splits into independent components, one MIP per
+       component, and none for a component its share of B(w) already closes
+       (:func:`_component_mips`);
+    7. :func:`_assemble` -- the :class:`~mgc.Result`.
+
+    Each step runs only while the gap is open. The formulation is chosen by structure
+    (:func:`choose_formulation`: the one with fewer nonzeros). Every choice above was
+    measured on families it was not designed on (``benchmarks/bench_exact_families.py``,
+    ``benchmarks/results/exact_families.md``).
 
     Restricted instances are :class:`Restriction` objects that map assignments to the
     restricted instance and back themselves (cvxpy's ``Reduction.apply`` / ``invert`` is the
@@ -37,6 +51,11 @@ The bound reported is the smallest of those collected, and ``stats["bound_from"]
 ``lp``
     B(w) at the LP duals, evaluated exactly and rounded up by :func:`mgc.dual_bound`:
     rigorous whatever the LP solver's tolerances (the certificate w is carried);
+``lp-components``
+    the sum over independent components of each one's share of B(w) (its targets' w and
+    its robots' best gains over the candidates left), plus the rounding slack, or the best
+    bound of a fixed candidate if larger (:func:`_component_mips`): as rigorous as B(w);
+    it becomes ``branch-and-bound`` when some component's MIP bound entered the sum;
 ``branch-and-bound``
     HiGHS's MIP dual bound, mapped back from the normalised model and rounded up
     (:func:`~mgc.solvers.highs.unscale_bound`). It is proven *to HiGHS's tolerances*: it is
@@ -760,9 +779,10 @@ _OPTIONS = {
 
 METHODS = (
     Method("ilp", ilp, "exact", GUARANTEE,
-           "HiGHS after LP-guided reductions: certified LP bound, the MIP over the LP's support "
-           "for an incumbent, Lagrangian fixing of candidates that cannot beat it, then the MIP "
-           "seeded with the incumbent",
+           "HiGHS after structural and LP-guided reductions: interchangeable robots aggregated "
+           "(MCLP model), certified LP bound, the MIP over the LP's support and best's "
+           "heuristics for an incumbent, Lagrangian fixing and dominance, then one MIP per "
+           "independent component (none where B(w) closes it), seeded with the incumbent",
            option_help={**_OPTIONS, "warm_start": "give HiGHS the incumbent as a MIP start",
                         "fixing": "run the LP-guided reductions (False: the whole model at once)",
                         "dominance": "remove candidates dominated by another of the same robot",
