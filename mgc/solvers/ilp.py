@@ -439,7 +439,8 @@ def _mip_bound(run: _Run, mip: _MipAnswer) -> float | None:
     return max(ans.dual_bound, run.excluded_bound)
 
 
-def _final_mip(run: _Run, warm_start: bool, by_component: bool = False) -> None:
+def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
+               share: float = 1.0) -> None:
     """The MIP over the candidates left, seeded with the incumbent when the backend takes it.
 
     Its dual bound is HiGHS's (mapped back and rounded up by
@@ -453,7 +454,7 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False) -> None:
 
     ``by_component``: when the candidates left fall into independent components (robots
     that share no target), each is its own MIP, and one whose incumbent already meets its
-    share of B(w) needs none (:func:`_component_mips`).
+    share of B(w) needs none (:func:`_component_mips`). ``share``: of the time left.
     """
     if run.gap() <= OPTIMALITY_TOLERANCE:
         run.notes.append("the incumbent meets the LP bound: no branch and bound needed")
@@ -470,7 +471,7 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False) -> None:
             _component_mips(run, work, groups, start is not None)
             return
     t1 = time.perf_counter()
-    run.mip = _mip(run, work, time_limit=run.remaining(), start=start)
+    run.mip = _mip(run, work, time_limit=run.remaining(share), start=start)
     run.notes += run.mip.notes
     run.offer(run.mip.assignment)
     bound = _mip_bound(run, run.mip)
@@ -691,11 +692,8 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
     if plan.aggregate:
         agg = Aggregation.apply(instance)
         if agg.useful:
-            run.aggregation = agg.without_dominated() if plan.dominance else agg
-            run.phases["aggregated_robots"] = instance.n_robots - len(agg.classes)
-            run.phases["dominated_candidates"] = agg.instance.n_candidates \
-                - run.aggregation.instance.n_candidates
-    lp_ok = plan.fixing and run.aggregation is None and _lp_bound(run)
+            return _aggregated(run, agg, plan, time_limit)
+    lp_ok = plan.fixing and _lp_bound(run)
     if lp_ok and plan.support and run.gap() > OPTIMALITY_TOLERANCE:
         _support_incumbent(run)
     if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
@@ -707,6 +705,26 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
     if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:
         _lagrangian_fixing(run, plan.dominance)
     _final_mip(run, plan.warm_start, plan.components)
+    return _assemble(run, plan.method, plan.fixing)
+
+
+def _aggregated(run: _Run, agg: Aggregation, plan: _Plan, time_limit: float | None) -> Result:
+    """Interchangeable robots: greedy's incumbent, then the aggregated (MCLP) model at once.
+
+    The LP steps, dominance and the heuristics before the MIP are left out here: on the MCLP
+    family they cost more than they save (``benchmarks/results/exact_families.md``: without
+    the heuristics 0.80x the time, without dominance 0.87x; the model has no p!
+    symmetry left to fix). Under a time limit the MIP gets 80% of it and, if it stops
+    short, ``best``'s local searches the rest, so the result is never below ``best``'s.
+    """
+    run.aggregation = agg
+    run.phases["aggregated_robots"] = run.instance.n_robots - len(agg.classes)
+    limited = time_limit is not None and plan.incumbents
+    _final_mip(run, plan.warm_start, share=0.8 if limited else 1.0)
+    if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
+        _local_search_incumbent(run)
+        if time_limit is not None:
+            _non_oblivious_incumbent(run)
     return _assemble(run, plan.method, plan.fixing)
 
 

@@ -241,7 +241,13 @@ class Aggregation:
 
     @classmethod
     def apply(cls, instance: Instance, classes: list[np.ndarray] | None = None) -> "Aggregation":
-        classes = interchangeable(instance) if classes is None else classes
+        keys = None
+        if classes is None:
+            if _may_repeat(instance):
+                keys = _row_keys(instance)
+                classes = interchangeable(instance, keys)
+            else:
+                classes = [np.array([j], dtype=np.int64) for j in range(instance.n_robots)]
         if all(c.size == 1 for c in classes):  # nothing to merge: every robot its own class
             order = [int(c[0]) for c in classes]
             ident = [np.arange(instance.n_trajectories(j), dtype=np.int64) for j in order]
@@ -249,7 +255,7 @@ class Aggregation:
                 return cls(instance, instance, tuple(classes),
                            np.ones(len(classes), dtype=np.int64),
                            tuple(t[None, :] for t in ident), tuple(ident))
-        keys = _row_keys(instance)
+        keys = _row_keys(instance) if keys is None else keys
         offsets, indptr = instance.offsets, instance.indptr
         rep_rows, counts, mult, traj = [], [], [], []
         back: list[np.ndarray] = [np.zeros(0, dtype=np.int64)] * instance.n_robots

@@ -173,11 +173,13 @@ def test_identical_robots_are_aggregated_and_solved_as_mclp():
     assert r.stats["aggregated_robots"] == 2
     assert r.objective == pytest.approx(mgc.solve(inst, method="brute-force").objective)
     assert r.stats["formulation"] == "threshold"  # integer levels: the smaller model
-    # a dominated site and an equal copy: dropped from the class, the optimum kept
+    # a dominated site and an equal copy: the copy merges, the dominated row can go
     trimmed = sites + [{t: q / 2 for t, q in sites[0].items()}, dict(sites[1])]
     dom = mgc.Instance.from_covers([trimmed, trimmed[::-1], trimmed], n_targets=12)
+    agg = Aggregation.apply(dom)
+    assert agg.instance.n_candidates == 8 and agg.without_dominated().instance.n_candidates == 7
     r = mgc.solve(dom, method="ilp")
-    assert r.stats["dominated_candidates"] == 1 and r.status is mgc.Status.OPTIMAL  # the copy: one row
+    assert r.status is mgc.Status.OPTIMAL and r.stats["aggregated_robots"] == 2
     assert r.objective == pytest.approx(mgc.solve(dom, method="brute-force").objective)
     # more robots than distinct sites: every site taken, the others duplicate one
     few = mgc.Instance.from_covers([sites[:2]] * 4, n_targets=12)
