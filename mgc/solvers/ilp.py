@@ -57,8 +57,10 @@ The bound reported is the smallest of those collected, and ``stats["bound_from"]
     bound of a fixed candidate if larger (:func:`_component_mips`): as rigorous as B(w);
     it becomes ``branch-and-bound`` when some component's MIP bound entered the sum;
 ``branch-and-bound``
-    HiGHS's MIP dual bound, mapped back from the normalised model and rounded up
-    (:func:`~mgc.solvers.highs.unscale_bound`). It is proven *to HiGHS's tolerances*: it is
+    HiGHS's MIP dual bound plus the gaps HiGHS stops at (it prunes a node whose bound is
+    within them of the incumbent, so its own dual bound can fall short of OPT by that
+    much), mapped back from the normalised model and rounded up
+    (:func:`~mgc.solvers.highs.mip_bound`). It is proven *to HiGHS's tolerances*: it is
     the best LP bound of the open nodes, each LP solved to a dual feasibility tolerance
     delta = 1e-7 on the normalised costs, so the rigorous worst-case slack is delta per
     column (delta * n_vars * M, about 1e-3 M for 10,000 columns), far above the 1e-9 gap;
@@ -82,14 +84,18 @@ from typing import Any, Literal
 import numpy as np
 
 from mgc.instance import Instance
-from mgc.objective import evaluate, marginal_gains, robot_best_gains
+from mgc.objective import (UNIT_ROUNDOFF, evaluate, marginal_gains, robot_best_gains,
+                           value_upper)
 from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
 from mgc.solvers.formulation import KINDS, Formulation, build, model_nonzeros
-from mgc.solvers.greedy import greedy
 from mgc.errors import SolverError
-from mgc.solvers.highs import UNIT_ROUNDOFF, BackendAnswer, check_options
+from mgc.solvers._deadline import abandoned_threads
+from mgc.solvers._prepare import combine, cvxpy, greedy_kernel, highs
+from mgc.solvers._progress import Progress
+from mgc.solvers.greedy import greedy
+from mgc.solvers.highs import BackendAnswer, check_options
 from mgc.solvers.local_search import local_search, non_oblivious_local_search
-from mgc.solvers.lp import backend, choose_lp_options, relaxation
+from mgc.solvers.lp import backend, choose_lp_options, relaxation, setup_seconds
 from mgc.solvers.reductions import Aggregation, split, undominated
 from mgc.solvers.reductions import components as find_components
 from mgc.solvers.registry import Guarantee, Method, one
@@ -215,10 +221,16 @@ class _Run:
             return None
         return share * (self.time_limit - (time.perf_counter() - self.t0))
 
-    def has_time(self) -> bool:
-        """Is there time for another backend step? (Records it when there is not.)"""
-        left = self.remaining()
-        if left is not None and left < MIN_STEP_SECONDS:
+    def has_time(self, instance: Instance | None = None, share: float = 1.0) -> bool:
+        """Is there time for another backend step (building a model of ``instance``, if
+        given, included)? Records it when there is not."""
+        left = self.remaining(share)
+        need = MIN_STEP_SECONDS
+        if instance is not None:
+            # A backend abandoned at its limit still runs (until its next check): the build
+            # then shares the processor with it.
+            need += setup_seconds(instance) * (2.0 if abandoned_threads() else 1.0)
+        if left is not None and left < need:
             self.out_of_time = True
             return False
         return True
@@ -371,7 +383,7 @@ def _lp_round_incumbent(run: _Run) -> None:
 
 def _lp_bound(run: _Run) -> bool:
     """The LP relaxation with half the time left; True when it gave a certified bound."""
-    if not run.has_time():
+    if not run.has_time(run.instance, 0.5):
         return False
     left = run.remaining(0.5)
     run.lp = relaxation(run.instance, "highs", time_limit=left,
@@ -387,9 +399,11 @@ def _support_incumbent(run: _Run) -> None:
     """The MIP over the candidates in the LP's support, with a quarter of the time left."""
     assert run.lp is not None
     support = np.asarray(run.lp.stats["s"]) > SUPPORT_THRESHOLD
-    if support.sum() >= run.instance.n_candidates or not run.has_time():
+    if support.sum() >= run.instance.n_candidates:
         return
     restriction = Restriction.apply(run.instance, support)
+    if not run.has_time(restriction.instance, 0.25):
+        return
     t1 = time.perf_counter()
     found = _mip(run, restriction, time_limit=run.remaining(0.25), start=None)
     run.phases["support_mip_seconds"] = time.perf_counter() - t1
@@ -459,9 +473,9 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
     if run.gap() <= OPTIMALITY_TOLERANCE:
         run.notes.append("the incumbent meets the LP bound: no branch and bound needed")
         return
-    if not run.has_time():
-        return
     work = run.work or Restriction.identity(run.instance)
+    if not run.has_time(work.instance):
+        return
     start = run.best if warm_start and run.backend == "highs" else None
     if by_component and run.lp is not None and run.lp.certificate is not None \
             and run.aggregation is None:
@@ -480,7 +494,7 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
         first = bound
         run.phases["discarded_mip_bound"] = first
         retried = False
-        if run.has_time():
+        if run.has_time(work.instance):
             retried = True
             again = _mip(run, work, time_limit=run.remaining(),
                          start=run.best if run.backend == "highs" else None,
@@ -505,8 +519,9 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
         if bound < run.best_value:
             run.phases["mip_bound_deficit"] = run.best_value - bound
             run.notes.append(f"the MIP dual bound is {run.best_value - bound:.3g} below the "
-                             "incumbent, within HiGHS's gap tolerance: bound = incumbent")
-            bound = run.best_value
+                             "incumbent, within HiGHS's tolerance: bound = the incumbent's "
+                             "value, rounded up")
+            bound = value_upper(run.instance, run.best_value)
         run.upper["branch-and-bound"] = bound
 
 
@@ -551,7 +566,7 @@ def _component_mips(run: _Run, work: Restriction, groups: list[np.ndarray],
             closed += 1
             total += share_bound - own
             continue
-        if not run.has_time():
+        if not run.has_time(part.instance):
             total += share_bound - own
             continue
         found = _mip(run, Restriction.identity(part.instance), time_limit=limit,
@@ -688,23 +703,33 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
     """The pipeline of the module docstring; each step only while the gap is open."""
     run = _Run(instance, plan.backend, plan.formulation, plan.options, time_limit,
                heuristics=plan.heuristics)
-    _greedy_seed(run)
-    if plan.aggregate:
-        agg = Aggregation.apply(instance)
-        if agg.useful:
-            return _aggregated(run, agg, plan, time_limit)
-    lp_ok = plan.fixing and _lp_bound(run)
-    if lp_ok and plan.support and run.gap() > OPTIMALITY_TOLERANCE:
-        _support_incumbent(run)
-    if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
-        _local_search_incumbent(run)
-        if time_limit is not None:  # the rest of best's incumbents: never less than best
-            _non_oblivious_incumbent(run)
-            if lp_ok:
-                _lp_round_incumbent(run)
-    if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:
-        _lagrangian_fixing(run, plan.dominance)
-    _final_mip(run, plan.warm_start, plan.components)
+    with Progress(5 if plan.fixing else 2, plan.method) as progress:  # a bar on a terminal only
+        progress.start("greedy")
+        _greedy_seed(run)
+        if plan.aggregate:
+            agg = Aggregation.apply(instance)
+            if agg.useful:
+                progress.step("MIP (interchangeable robots aggregated)")
+                return _aggregated(run, agg, plan, time_limit)
+        lp_ok = False
+        if plan.fixing:
+            progress.step("LP relaxation")
+            lp_ok = _lp_bound(run)
+            progress.step("MIP on the LP's support")
+            if lp_ok and plan.support and run.gap() > OPTIMALITY_TOLERANCE:
+                _support_incumbent(run)
+            progress.step("heuristics")
+        if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
+            _local_search_incumbent(run)
+            if time_limit is not None:  # the rest of best's incumbents: never less than best
+                _non_oblivious_incumbent(run)
+                if lp_ok:
+                    _lp_round_incumbent(run)
+        if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:
+            _lagrangian_fixing(run, plan.dominance)
+        progress.step("MIP")
+        _final_mip(run, plan.warm_start, plan.components)
+        progress.step()
     return _assemble(run, plan.method, plan.fixing)
 
 
@@ -809,8 +834,10 @@ METHODS = (
                         "incumbents": "local search and lp-round incumbents before the MIP",
                         "support": "the MIP over the LP's support, for an incumbent",
                         "heuristics": "keep HiGHS's primal heuristics in a MIP seeded with the "
-                                      "incumbent (default: off)"}),
+                                      "incumbent (default: off)"},
+           version="3", prepare=combine(greedy_kernel, highs)),
     Method("ilp-cvxpy", ilp_cvxpy, "exact", GUARANTEE,
            "the same model through cvxpy (HiGHS), without reductions: an independent "
-           "cross-check", option_help=_OPTIONS),
+           "cross-check", option_help=_OPTIONS, version="2",
+           prepare=combine(greedy_kernel, cvxpy)),
 )
