@@ -32,7 +32,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.sensing.backprojection import (DEFAULT_YAW_SAMPLES, nominal_pixels,
                                         uncertainty_regions)
 from mgc.sensing.camera import (DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera, Uncertainty,
@@ -40,7 +40,7 @@ from mgc.sensing.camera import (DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera,
 from mgc.sensing.footprint import in_view, sees_ground
 
 __all__ = ["QualityFunction", "QUALITY_FUNCTIONS", "trajectory_qualities", "instant_qualities",
-           "quality_kinds"]
+           "qualities_in_view", "quality_kinds"]
 
 
 @dataclass(frozen=True)
@@ -119,19 +119,19 @@ def _check_targets(targets: Any, T: int) -> np.ndarray:
     try:
         a = np.asarray(targets, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidInstanceError("targets", targets, "must be an array of numbers") from None
+        raise InvalidArgumentError("targets", targets, "must be an array of numbers") from None
     if a.ndim == 2 and a.shape[1] == 2:
         a = np.broadcast_to(a, (T,) + a.shape)
     elif a.ndim == 3 and a.shape[2] == 2:
         if a.shape[0] != T:
-            raise InvalidInstanceError("targets", a.shape,
+            raise InvalidArgumentError("targets", a.shape,
                                        f"predicted positions must have T = {T} instants "
                                        "(the second axis of poses)")
     else:
-        raise InvalidInstanceError("targets", a.shape,
+        raise InvalidArgumentError("targets", a.shape,
                                    "must have shape (n, 2) (static) or (T, n, 2) (predicted)")
     if not np.all(np.isfinite(a)):
-        raise InvalidInstanceError("targets", "non-finite entry", "must be finite")
+        raise InvalidArgumentError("targets", "non-finite entry", "must be finite")
     return np.concatenate([a, np.zeros(a.shape[:-1] + (1,))], axis=-1)
 
 
@@ -146,7 +146,7 @@ def trajectory_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, *,
         one of :data:`QUALITY_FUNCTIONS` (``"inverse-area"``, ``"inverse-distance"``,
         ``"inverse-min-distance"``, ``"binary-footprint"``); see the module docstring for how
         each aggregates over the instants. An unknown kind is a ``ValueError``
-        (:class:`~mgc.errors.InvalidInstanceError`) naming the known ones.
+        (:class:`~mgc.errors.InvalidArgumentError`) naming the known ones.
     poses
         ``(c, T, 6)``: trajectory ``x`` at instant ``t`` is ``(x, y, z, roll, pitch, yaw)``
         (conventions in :mod:`mgc.sensing.camera`); heights must be ``> 0`` and every pose
@@ -170,19 +170,11 @@ def trajectory_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, *,
     array([[0.5  , 0.   ],
            [0.   , 0.447]])
     """
-    if not isinstance(kind, str) or kind not in QUALITY_FUNCTIONS:
-        raise InvalidInstanceError("kind", kind,
-                                   f"unknown quality kind; known: {', '.join(quality_kinds())}")
-    camera = DEFAULT_CAMERA if camera is None else camera
-    if not isinstance(camera, Camera):
-        raise InvalidInstanceError("camera", camera, "must be an mgc.sensing.Camera")
-    uncertainty = SECTION_VII_UNCERTAINTY if uncertainty is None else uncertainty
-    if not isinstance(uncertainty, Uncertainty):
-        raise InvalidInstanceError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
+    camera, uncertainty = _resolve(kind, camera, uncertainty)
     poses = check_poses(poses, "poses", ndim=3)
     c, T, _ = poses.shape
     if T < 1:
-        raise InvalidInstanceError("poses", poses.shape, "need at least one instant (T >= 1)")
+        raise InvalidArgumentError("poses", poses.shape, "need at least one instant (T >= 1)")
     tg = _check_targets(targets, T)  # (T, n, 3)
     n = tg.shape[1]
     if c == 0 or n == 0:
@@ -190,14 +182,69 @@ def trajectory_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, *,
     ground = sees_ground(camera, poses)
     if not ground.all():
         bad = np.argwhere(~ground)[0]
-        raise InvalidInstanceError(f"poses[{bad[0]}, {bad[1]}]", poses[bad[0], bad[1]].tolist(),
+        raise InvalidArgumentError(f"poses[{bad[0]}, {bad[1]}]", poses[bad[0], bad[1]].tolist(),
                                    "the camera sees no ground (it points at or above the "
                                    "horizon; angles are in radians)")
     visible = in_view(camera, poses[:, :, None, :], tg[None])  # (c, T, n)
+    return _evaluate(kind, poses, tg, visible, camera, uncertainty, yaw_samples)
+
+
+def _resolve(kind: str, camera: Camera | None, uncertainty: Uncertainty | None
+             ) -> tuple[Camera, Uncertainty]:
+    if not isinstance(kind, str) or kind not in QUALITY_FUNCTIONS:
+        raise InvalidArgumentError("kind", kind,
+                                   f"unknown quality kind; known: {', '.join(quality_kinds())}")
+    camera = DEFAULT_CAMERA if camera is None else camera
+    if not isinstance(camera, Camera):
+        raise InvalidArgumentError("camera", camera, "must be an mgc.sensing.Camera")
+    uncertainty = SECTION_VII_UNCERTAINTY if uncertainty is None else uncertainty
+    if not isinstance(uncertainty, Uncertainty):
+        raise InvalidArgumentError("uncertainty", uncertainty, "must be an mgc.sensing.Uncertainty")
+    return camera, uncertainty
+
+
+def _evaluate(kind: str, poses: np.ndarray, tg: np.ndarray, visible: np.ndarray,
+              camera: Camera, uncertainty: Uncertainty, yaw_samples: int) -> np.ndarray:
     distance = np.linalg.norm(tg[None] - poses[:, :, None, :3], axis=-1)
     ctx = _Context(poses, tg, visible, distance, camera, uncertainty, yaw_samples)
     out = np.asarray(QUALITY_FUNCTIONS[kind].compute(ctx), dtype=float)
     return np.ascontiguousarray(out)
+
+
+def qualities_in_view(kind: str, poses: np.ndarray, targets: np.ndarray, visible: np.ndarray,
+                      *, camera: Camera | None = None, uncertainty: Uncertainty | None = None,
+                      yaw_samples: int = DEFAULT_YAW_SAMPLES) -> np.ndarray:
+    """:func:`trajectory_qualities` for a footprint model other than the image rectangle.
+
+    ``visible`` ``(c, T, n)`` (bool) says which target is in view at which instant of which
+    trajectory -- e.g. a disc of radius ``z tan(fov / 2)`` under the robot, as in the
+    simulator (:mod:`mgc.sim.sensors`) -- and the registered ``kind`` aggregates over those
+    instants exactly as :func:`trajectory_qualities` does. ``poses`` ``(c, T, 6)`` with heights
+    ``> 0`` and ``targets`` ``(n, 2)`` or ``(T, n, 2)`` as there. Targets that ``visible``
+    marks out of view get nothing from that instant; ``"inverse-area"`` still needs the
+    target's nominal pixel inside the image (else quality 0).
+
+    >>> import numpy as np
+    >>> poses = np.array([[[0, 0, 2, 0, 0, 0], [3, 0, 2, 0, 0, 0]]], float)  # c=1, T=2
+    >>> seen = np.array([[[True], [True]]])
+    >>> qualities_in_view("inverse-min-distance", poses, [[3.0, 0.0]], seen).round(3)
+    array([[0.5]])
+    """
+    camera, uncertainty = _resolve(kind, camera, uncertainty)
+    poses = check_poses(poses, "poses", ndim=3)
+    c, T, _ = poses.shape
+    if T < 1:
+        raise InvalidArgumentError("poses", poses.shape, "need at least one instant (T >= 1)")
+    if np.any(poses[..., 2] <= 0):
+        raise InvalidArgumentError("poses", "height <= 0", "heights must be > 0")
+    tg = _check_targets(targets, T)
+    visible = np.asarray(visible)
+    if visible.dtype != bool or visible.shape != (c, T, tg.shape[1]):
+        raise InvalidArgumentError("visible", getattr(visible, "shape", visible),
+                                   f"must be a boolean array of shape {(c, T, tg.shape[1])}")
+    if c == 0 or tg.shape[1] == 0:
+        return np.zeros((c, tg.shape[1]))
+    return _evaluate(kind, poses, tg, visible, camera, uncertainty, yaw_samples)
 
 
 def instant_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, **kwargs: Any
@@ -206,5 +253,5 @@ def instant_qualities(kind: str, poses: np.ndarray, targets: np.ndarray, **kwarg
     instant: :func:`trajectory_qualities` with ``T = 1``."""
     poses = np.asarray(poses, dtype=float)
     if poses.ndim != 2:
-        raise InvalidInstanceError("poses", poses.shape, "must have shape (m, 6)")
+        raise InvalidArgumentError("poses", poses.shape, "must have shape (m, 6)")
     return trajectory_qualities(kind, poses[:, None, :], targets, **kwargs)

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mgc.errors import InvalidInstanceError
+from mgc.errors import InvalidArgumentError
 from mgc.theory import geometry as G
 
 PHI = math.pi / 4
@@ -30,19 +30,19 @@ def test_quality_is_inverse_3d_distance_in_view_and_zero_outside():
 
 
 def test_altitude_below_z_min_rejected():
-    with pytest.raises(InvalidInstanceError, match="z"):
+    with pytest.raises(InvalidArgumentError, match="z"):
         G.camera_quality(0.0, 0.0, 0.5, z_min=1.0)
 
 
 @pytest.mark.parametrize("bad", [0.0, math.pi / 2, -0.1, 2.0, float("nan")])
 def test_phi_outside_open_interval_rejected(bad):
-    with pytest.raises(InvalidInstanceError, match="phi"):
+    with pytest.raises(InvalidArgumentError, match="phi"):
         G.q_star([0.0, 1.0], 1, phi=bad)
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, float("inf")])
 def test_z_min_must_be_positive(bad):
-    with pytest.raises(InvalidInstanceError, match="z_min"):
+    with pytest.raises(InvalidArgumentError, match="z_min"):
         G.q_star([0.0, 1.0], 1, z_min=bad)
 
 
@@ -195,5 +195,35 @@ def test_tracking_quality_broadcasts():
 
 
 def test_k_must_be_positive_integer():
-    with pytest.raises(InvalidInstanceError, match="k"):
+    with pytest.raises(InvalidArgumentError, match="k"):
         G.q_star([0.0], 0)
+
+
+@given(st.lists(st.floats(-20, 20), min_size=1, max_size=7), st.integers(1, 5))
+def test_optimal_widths_vectorised_matches_optimal_width(points, k):
+    rows = np.array([points, [p * 0.5 + 1 for p in points], points[::-1]])
+    got = G.optimal_widths(rows, k)
+    assert got.tolist() == [G.optimal_width(r, k) for r in rows]
+
+
+def test_optimal_widths_rejects_bad_shapes():
+    with pytest.raises(InvalidArgumentError, match="positions"):
+        G.optimal_widths([0.0, 1.0], 1)
+    with pytest.raises(InvalidArgumentError, match="positions"):
+        G.optimal_widths([[0.0, float("nan")]], 1)
+
+
+@given(st.floats(0.0, 100.0), st.floats(0.05, 1.5), st.floats(0.1, 5.0))
+def test_radius_for_quality_inverts_radius_quality(D, phi, z_min):
+    q = G.radius_quality(D, z_min=z_min, phi=phi)
+    back = G.radius_for_quality(q, z_min=z_min, phi=phi)
+    # f is flat at D = 0 (f'(0) = 0), so a tiny D is recovered only to about sqrt(eps) z_min
+    assert back == pytest.approx(D, rel=1e-9, abs=1e-7 * z_min)
+    # the largest radius: a little more and the quality drops below q
+    assert G.radius_quality(back * (1 + 1e-6) + 1e-6, z_min=z_min, phi=phi) < q
+
+
+def test_radius_for_quality_edges():
+    assert G.radius_for_quality(0.0) == math.inf
+    assert math.isnan(G.radius_for_quality(1.5))  # above 1/z_min: no camera gives it
+    assert G.radius_for_quality(1.0) == 0.0
