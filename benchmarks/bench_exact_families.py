@@ -22,7 +22,8 @@ the ones the pipeline's choices are *checked* on. Per instance, in one run and i
 Once per instance (not repeated: they only say whether a part pays), ``ilp`` with one part
 switched off or changed: ``no-dominance``, ``no-components``, ``no-aggregate``,
 ``no-incumbents``, ``no-support``, ``heuristics`` (HiGHS's primal heuristics kept in the
-seeded MIP), ``assignment`` and ``threshold`` (formulation forced), each with a time limit
+seeded MIP), ``assignment`` and ``threshold`` (formulation forced), ``presolve`` (HiGHS's
+presolve back on in the final MIP), each with a time limit
 of ``min(--limit, max(10 s, 4 x ilp's median time))`` (a variant at its limit is censored:
 its ratio is a lower bound).
 
@@ -59,7 +60,8 @@ from mgc.solvers.highs import load_highspy  # noqa: E402
 VARIANTS = {"no-dominance": {"dominance": False}, "no-components": {"components": False},
             "no-aggregate": {"aggregate": False}, "no-incumbents": {"incumbents": False},
             "no-support": {"support": False}, "heuristics": {"heuristics": True},
-            "assignment": {"formulation": "assignment"}, "threshold": {"formulation": "threshold"}}
+            "assignment": {"formulation": "assignment"}, "threshold": {"formulation": "threshold"},
+            "presolve": {"options": {"presolve": "on"}}}
 
 
 def load_before(commit: str):

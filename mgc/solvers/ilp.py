@@ -118,6 +118,14 @@ FORMULATIONS = ("auto", *KINDS)
 SEEDED_MIP_OPTIONS: dict[str, Any] = {"mip_heuristic_effort": 0.0,
                                       "mip_heuristic_run_feasibility_jump": False}
 
+#: HiGHS options of the final MIP (and of each component's), under the caller's: presolve
+#: off. The model is already reduced (fixing, dominance, single-robot targets folded into
+#: the costs), and with presolve on HiGHS restarts its root several times after its own
+#: reduced-cost fixing, each restart presolving and re-solving the root LP again. Measured
+#: per family in ``benchmarks/results/exact_families.md`` (the ``presolve`` column: HiGHS's
+#: presolve back on).
+FINAL_MIP_OPTIONS: dict[str, Any] = {"presolve": "off"}
+
 #: An LP value above this counts as "in the LP's support" for the support MIP.
 SUPPORT_THRESHOLD = 1e-6
 
@@ -255,10 +263,12 @@ class _Run:
 
 
 def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
-         start: np.ndarray | None, options: dict[str, Any] | None = None) -> _MipAnswer:
+         start: np.ndarray | None, options: dict[str, Any] | None = None,
+         final: bool = False) -> _MipAnswer:
     """One MIP solve of ``restriction.instance``; ``start`` and the answer in original indices.
 
-    ``options`` (HiGHS options) are applied over the run's own.
+    ``options`` (HiGHS options) are applied over the run's own; ``final`` (the final MIP or a
+    component's) puts :data:`FINAL_MIP_OPTIONS` under both.
     """
     t0 = time.perf_counter()
 
@@ -274,6 +284,8 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
     run.phases["formulation"] = kind
     solve = backend(run.backend)
     merged = {**(run.options or {}), **(options or {})}
+    if final:
+        merged = {**FINAL_MIP_OPTIONS, **merged}  # the caller's options win
     if start is not None and not run.heuristics:
         merged = {**SEEDED_MIP_OPTIONS, **merged}  # the caller's options win
     kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": merged or None}
@@ -485,7 +497,7 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
             _component_mips(run, work, groups, start is not None)
             return
     t1 = time.perf_counter()
-    run.mip = _mip(run, work, time_limit=run.remaining(share), start=start)
+    run.mip = _mip(run, work, time_limit=run.remaining(share), start=start, final=True)
     run.notes += run.mip.notes
     run.offer(run.mip.assignment)
     bound = _mip_bound(run, run.mip)
@@ -498,7 +510,7 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
             retried = True
             again = _mip(run, work, time_limit=run.remaining(),
                          start=run.best if run.backend == "highs" else None,
-                         options=TIGHT_MIP_OPTIONS)
+                         options=TIGHT_MIP_OPTIONS, final=True)
             run.offer(again.assignment)
             bound = _mip_bound(run, again)
             if bound is not None and bound >= run.best_value - tolerance:
@@ -570,7 +582,7 @@ def _component_mips(run: _Run, work: Restriction, groups: list[np.ndarray],
             total += share_bound - own
             continue
         found = _mip(run, Restriction.identity(part.instance), time_limit=limit,
-                     start=mine if warm_start else None)
+                     start=mine if warm_start else None, final=True)
         answers.append(found)
         run.notes += found.notes
         if found.assignment is not None:

@@ -167,6 +167,20 @@ def test_a_dual_bound_below_a_feasible_value_is_re_solved_then_used(monkeypatch)
     assert "tighter tolerances" in r.message and r.stats["discarded_mip_bound"] == 1.5
 
 
+def test_the_final_mip_runs_without_presolve_unless_the_caller_says(monkeypatch):
+    """FINAL_MIP_OPTIONS (presolve off) go to the final MIP only, under the caller's options."""
+    import mgc.solvers.ilp as ilp_module
+
+    inst = mgc.Instance.from_covers([[{0: 1.1}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
+    solve, calls = _lying_backend(inst, [2.0])
+    monkeypatch.setattr(ilp_module, "backend", lambda name: solve)
+    r = mgc.solve(inst, method="ilp", fixing=False)
+    assert r.status is mgc.Status.OPTIMAL and calls[-1]["presolve"] == "off"
+    calls.clear()
+    mgc.solve(inst, method="ilp", fixing=False, options={"presolve": "on"})
+    assert calls[-1]["presolve"] == "on"
+
+
 def test_a_dual_bound_that_stays_wrong_is_discarded(monkeypatch):
     import mgc.solvers.ilp as ilp_module
 
