@@ -113,10 +113,16 @@ FORMULATIONS = ("auto", *KINDS)
 
 #: HiGHS options of a MIP seeded with the incumbent (unless ``heuristics=True``): its primal
 #: heuristics off, since the incumbent is already LP-round, local search and the support
-#: MIP's best; branch and bound still finds any better solution. Measured per family in
+#: MIP's best; branch and bound still finds any better solution. The sub-MIP heuristics
+#: (RINS, RENS, root reduced cost) run even at effort 0, so they are switched off by name
+#: (on the final MIPs dumped from the families: 0.51-0.88x on overlap k50/k100, sparse and
+#: dense, 0.94-1.10x elsewhere). Measured per family in
 #: ``benchmarks/results/exact_families.md`` (the ``heuristics`` column).
 SEEDED_MIP_OPTIONS: dict[str, Any] = {"mip_heuristic_effort": 0.0,
-                                      "mip_heuristic_run_feasibility_jump": False}
+                                      "mip_heuristic_run_feasibility_jump": False,
+                                      "mip_heuristic_run_rins": False,
+                                      "mip_heuristic_run_rens": False,
+                                      "mip_heuristic_run_root_reduced_cost": False}
 
 #: HiGHS options of the final MIP (and of each component's), under the caller's: presolve
 #: off. The model is already reduced (fixing, dominance, single-robot targets folded into
