@@ -20,7 +20,8 @@
        ``B(w) - (max_x gain_j(x | w) - gain(c | w))`` is below the incumbent, since every
        assignment using c is then worth less; dominated candidates go too;
     6. :func:`_final_mip` -- the MIP over what is left, seeded with the incumbent (HiGHS's
-       primal heuristics off: :data:`SEEDED_MIP_OPTIONS`), unless the incumbent already
+       primal heuristics off: :data:`SEEDED_MIP_OPTIONS`; its presolve off:
+       :data:`FINAL_MIP_OPTIONS`), unless the incumbent already
        meets the bound; when what is left splits into independent components, one MIP per
        component, and none for a component its share of B(w) already closes
        (:func:`_component_mips`);
