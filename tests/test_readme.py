@@ -100,3 +100,16 @@ def test_own_data_examples_run(tmp_path):
     finally:
         os.chdir(cwd)
     assert namespace["printed"] == [stated]
+
+
+def test_the_command_table_lists_every_command():
+    """The README's tour names each sub-command of ``mgc`` once, and no other."""
+    import argparse
+
+    from mgc.cli import build_parser
+
+    table = README.split("<!-- readme:commands -->")[1].split("<!-- /readme:commands -->")[0]
+    listed = re.findall(r"^\| `mgc ([\w-]+)` \|", table, re.M)
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    assert sorted(listed) == sorted(sub.choices) and len(listed) == len(set(listed))

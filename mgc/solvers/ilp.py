@@ -5,17 +5,32 @@
     one state (:class:`_Run`):
 
     1. :func:`_greedy_seed` -- greedy's assignment is the first incumbent and its bound the
-       first proven upper bound;
+       first proven upper bound; robots with equal candidate sets are detected
+       (:class:`~mgc.solvers.reductions.Aggregation`): when some are interchangeable, the
+       LP steps are skipped and the final MIP is the aggregated (MCLP) model, without the
+       p! relabellings of each solution and without dominated rows;
     2. :func:`_lp_bound` -- the LP relaxation (:mod:`mgc.solvers.lp`): a certified bound
        B(w), its duals w and the fractional s;
     3. :func:`_support_incumbent` -- the MIP restricted to the LP's support (usually tiny),
        for a strong incumbent;
-    4. :func:`_lagrangian_fixing` -- candidate c of robot j is removed when
+    4. incumbents while the gap is open: local search from the incumbent and, under a time
+       limit, the rest of ``best``'s (the non-oblivious search, lp-round from the LP's s and
+       local search from it), so a time-limited ``ilp`` is never below ``best``;
+    5. :func:`_lagrangian_fixing` -- candidate c of robot j is removed when
        ``B(w) - (max_x gain_j(x | w) - gain(c | w))`` is below the incumbent, since every
-       assignment using c is then worth less;
-    5. :func:`_final_mip` -- the MIP over what is left, seeded with the incumbent, unless the
-       incumbent already meets the bound;
-    6. :func:`_assemble` -- the :class:`~mgc.Result`.
+       assignment using c is then worth less; dominated candidates go too;
+    6. :func:`_final_mip` -- the MIP over what is left, seeded with the incumbent (HiGHS's
+       primal heuristics off: :data:`SEEDED_MIP_OPTIONS`; its presolve off:
+       :data:`FINAL_MIP_OPTIONS`), unless the incumbent already
+       meets the bound; when what is left splits into independent components, one MIP per
+       component, and none for a component its share of B(w) already closes
+       (:func:`_component_mips`);
+    7. :func:`_assemble` -- the :class:`~mgc.Result`.
+
+    Each step runs only while the gap is open. The formulation is chosen by structure
+    (:func:`choose_formulation`: the one with fewer nonzeros). Every choice above was
+    measured on families it was not designed on (``benchmarks/bench_exact_families.py``,
+    ``benchmarks/results/exact_families.md``).
 
     Restricted instances are :class:`Restriction` objects that map assignments to the
     restricted instance and back themselves (cvxpy's ``Reduction.apply`` / ``invert`` is the
@@ -37,6 +52,11 @@ The bound reported is the smallest of those collected, and ``stats["bound_from"]
 ``lp``
     B(w) at the LP duals, evaluated exactly and rounded up by :func:`mgc.dual_bound`:
     rigorous whatever the LP solver's tolerances (the certificate w is carried);
+``lp-components``
+    the sum over independent components of each one's share of B(w) (its targets' w and
+    its robots' best gains over the candidates left), plus the rounding slack, or the best
+    bound of a fixed candidate if larger (:func:`_component_mips`): as rigorous as B(w);
+    it becomes ``branch-and-bound`` when some component's MIP bound entered the sum;
 ``branch-and-bound``
     HiGHS's MIP dual bound plus the gaps HiGHS stops at (it prunes a node whose bound is
     within them of the incumbent, so its own dual bound can fall short of OPT by that
@@ -68,21 +88,50 @@ from mgc.instance import Instance
 from mgc.objective import (UNIT_ROUNDOFF, evaluate, marginal_gains, robot_best_gains,
                            value_upper)
 from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
-from mgc.solvers.formulation import KINDS, Formulation, build
+from mgc.solvers.formulation import KINDS, Formulation, build, model_nonzeros
 from mgc.errors import SolverError
 from mgc.solvers._deadline import abandoned_threads
 from mgc.solvers._prepare import combine, cvxpy, greedy_kernel, highs
 from mgc.solvers._progress import Progress
 from mgc.solvers.greedy import greedy
 from mgc.solvers.highs import BackendAnswer, check_options
+from mgc.solvers.local_search import local_search, non_oblivious_local_search
 from mgc.solvers.lp import backend, choose_lp_options, relaxation, setup_seconds
+from mgc.solvers.reductions import Aggregation, split, undominated
+from mgc.solvers.reductions import components as find_components
 from mgc.solvers.registry import Guarantee, Method, one
+from mgc.solvers.rounding import derandomize
 from mgc.validation import check_choice
 
 __all__ = ["ilp", "ilp_cvxpy", "Restriction", "GUARANTEE"]
 
-#: The formulation an ILP solve uses (see :mod:`mgc.solvers.formulation`).
-FormulationKind = Literal["assignment", "threshold"]
+#: The formulation an ILP solve uses (see :mod:`mgc.solvers.formulation`); ``"auto"``
+#: picks by structure (:func:`choose_formulation`).
+FormulationKind = Literal["auto", "assignment", "threshold"]
+
+#: The formulation choices (``"auto"``: :func:`choose_formulation`).
+FORMULATIONS = ("auto", *KINDS)
+
+#: HiGHS options of a MIP seeded with the incumbent (unless ``heuristics=True``): its primal
+#: heuristics off, since the incumbent is already LP-round, local search and the support
+#: MIP's best; branch and bound still finds any better solution. The sub-MIP heuristics
+#: (RINS, RENS, root reduced cost) run even at effort 0, so they are switched off by name
+#: (on the final MIPs dumped from the families: 0.51-0.88x on overlap k50/k100, sparse and
+#: dense, 0.94-1.10x elsewhere). Measured per family in
+#: ``benchmarks/results/exact_families.md`` (the ``heuristics`` column).
+SEEDED_MIP_OPTIONS: dict[str, Any] = {"mip_heuristic_effort": 0.0,
+                                      "mip_heuristic_run_feasibility_jump": False,
+                                      "mip_heuristic_run_rins": False,
+                                      "mip_heuristic_run_rens": False,
+                                      "mip_heuristic_run_root_reduced_cost": False}
+
+#: HiGHS options of the final MIP (and of each component's), under the caller's: presolve
+#: off. The model is already reduced (fixing, dominance, single-robot targets folded into
+#: the costs), and with presolve on HiGHS restarts its root several times after its own
+#: reduced-cost fixing, each restart presolving and re-solving the root LP again. Measured
+#: per family in ``benchmarks/results/exact_families.md`` (the ``presolve`` column: HiGHS's
+#: presolve back on).
+FINAL_MIP_OPTIONS: dict[str, Any] = {"presolve": "off"}
 
 #: An LP value above this counts as "in the LP's support" for the support MIP.
 SUPPORT_THRESHOLD = 1e-6
@@ -176,6 +225,9 @@ class _Run:
     work: Restriction | None = None                      # what the final MIP solves
     excluded_bound: float = -np.inf                      # best bound of a removed candidate
     mip: _MipAnswer | None = None
+    aggregation: Aggregation | None = None               # interchangeable robots merged
+    heuristics: bool = True                              # HiGHS's primal heuristics when seeded
+    incumbents: dict[str, float] = field(default_factory=dict)  # heuristic -> its value
     out_of_time: bool = False                            # a step was skipped for time
 
     def remaining(self, share: float = 1.0) -> float | None:
@@ -198,13 +250,15 @@ class _Run:
             return False
         return True
 
-    def offer(self, assignment: np.ndarray | None) -> None:
+    def offer(self, assignment: np.ndarray | None, source: str | None = None) -> None:
         """Keep ``assignment`` (original indices) if it beats the incumbent."""
         if assignment is None:
             return
         v = evaluate(self.instance, assignment)
+        if source is not None:
+            self.incumbents[source] = v
         if v > self.best_value:
-            self.best, self.best_value = assignment, v
+            self.best, self.best_value = np.asarray(assignment, dtype=np.int64), v
 
     def bound(self) -> tuple[float, str]:
         """The smallest proven bound and where it comes from."""
@@ -216,10 +270,12 @@ class _Run:
 
 
 def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
-         start: np.ndarray | None, options: dict[str, Any] | None = None) -> _MipAnswer:
+         start: np.ndarray | None, options: dict[str, Any] | None = None,
+         final: bool = False) -> _MipAnswer:
     """One MIP solve of ``restriction.instance``; ``start`` and the answer in original indices.
 
-    ``options`` (HiGHS options) are applied over the run's own.
+    ``options`` (HiGHS options) are applied over the run's own; ``final`` (the final MIP or a
+    component's) puts :data:`FINAL_MIP_OPTIONS` under both.
     """
     t0 = time.perf_counter()
 
@@ -227,12 +283,22 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
         return None if time_limit is None else max(1e-3, time_limit - (time.perf_counter() - t0))
 
     sub = restriction.instance
-    form = build(sub, run.formulation)
+    agg = run.aggregation if restriction.kept is None else None
+    model, multiplicity = (sub, None) if agg is None else (agg.instance, agg.multiplicity)
+    kind = (choose_formulation(model, multiplicity=multiplicity) if run.formulation == "auto"
+            else run.formulation)
+    form = build(model, kind, multiplicity=multiplicity)
+    run.phases["formulation"] = kind
     solve = backend(run.backend)
-    merged = {**(run.options or {}), **(options or {})} or None
-    kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": merged}
+    merged = {**(run.options or {}), **(options or {})}
+    if final:
+        merged = {**FINAL_MIP_OPTIONS, **merged}  # the caller's options win
+    if start is not None and not run.heuristics:
+        merged = {**SEEDED_MIP_OPTIONS, **merged}  # the caller's options win
+    kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": merged or None}
     if start is not None:
-        kwargs["start"] = form.point_from(sub, restriction.forward(start))
+        kwargs["start"] = (form.point_from(sub, restriction.forward(start)) if agg is None
+                           else _aggregated_point(form, agg, start))
     ans: BackendAnswer = solve(form, **kwargs)
     notes = []
     if start is not None and _inconsistent(form, ans):
@@ -247,8 +313,30 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
                      "start; solved again without it")
     assignment = None
     if ans.values is not None:
-        assignment = restriction.invert(form.assignment_from(sub, ans.values))
+        if agg is None:
+            assignment = restriction.invert(form.assignment_from(sub, ans.values))
+        else:
+            assignment = agg.expand(ans.values[: form.n_s] > 0.5)
     return _MipAnswer(ans, form, assignment, notes)
+
+
+def choose_formulation(instance: Instance, *, multiplicity: np.ndarray | None = None) -> str:
+    """The formulation ``"auto"`` uses: the one with fewer nonzeros (ties: assignment).
+
+    Both have the same LP relaxation (:mod:`mgc.solvers.formulation`), so the smaller
+    model is the cheaper one to solve: the threshold model wins where targets have few
+    distinct qualities (binary coverage: it is the textbook MCLP model), the assignment
+    model where qualities are continuous (a target's levels then grow quadratically).
+    Measured per family in ``benchmarks/results/exact_families.md``.
+    """
+    a = model_nonzeros(instance, "assignment", multiplicity=multiplicity)
+    t = model_nonzeros(instance, "threshold", multiplicity=multiplicity)
+    return "threshold" if t < a else "assignment"
+
+
+def _aggregated_point(form: Formulation, agg: Aggregation, assignment: np.ndarray) -> np.ndarray:
+    """The aggregated model's point of an original assignment (duplicate rows replaced)."""
+    return form.point_of_candidates(agg.instance, np.flatnonzero(agg.rows_of(assignment)))
 
 
 def _inconsistent(form: Formulation, ans: BackendAnswer) -> bool:
@@ -266,6 +354,50 @@ def _greedy_seed(run: _Run) -> None:
     run.best, run.best_value = np.asarray(run.seed.assignment), run.seed.objective
     run.upper["greedy"] = run.seed.bound
     run.phases["greedy_seconds"] = run.seed.seconds
+
+
+def _share(run: _Run, share: float) -> float | None:
+    """A heuristic's time limit: ``share`` of the time left, at least 1 ms (None: no limit)."""
+    left = run.remaining(share)
+    return None if left is None else max(1e-3, left)
+
+
+def _local_search_incumbent(run: _Run) -> None:
+    """Swap local search from the incumbent (``best``'s first step), for a stronger start."""
+    if not run.has_time():
+        return
+    t1 = time.perf_counter()
+    found = local_search(run.instance, start=[int(a) for a in run.best],
+                         time_limit=_share(run, 0.1))
+    run.offer(np.asarray(found.assignment), "local-search")
+    run.phases["local_search_seconds"] = time.perf_counter() - t1
+
+
+def _non_oblivious_incumbent(run: _Run) -> None:
+    """The non-oblivious (Filmus-Ward) local search from greedy, polished on f (``best``'s)."""
+    assert run.seed is not None
+    if not run.has_time():
+        return
+    t1 = time.perf_counter()
+    found = non_oblivious_local_search(run.instance, start=run.seed, polish=True,
+                                       time_limit=_share(run, 0.1))
+    run.offer(np.asarray(found.assignment), "non-oblivious-local-search+polish")
+    run.phases["non_oblivious_seconds"] = time.perf_counter() - t1
+
+
+def _lp_round_incumbent(run: _Run) -> None:
+    """``lp-round`` on the LP already solved (conditional expectations from its s), then
+    local search from it: the rest of ``best``'s incumbents, without a second LP."""
+    assert run.lp is not None
+    if not run.has_time():
+        return
+    t1 = time.perf_counter()
+    rounded, _ = derandomize(run.instance, np.asarray(run.lp.stats["s"], dtype=np.float64))
+    run.offer(rounded, "lp-round")
+    found = local_search(run.instance, start=[int(a) for a in rounded],
+                         time_limit=_share(run, 0.1))
+    run.offer(np.asarray(found.assignment), "local-search from lp-round")
+    run.phases["lp_round_seconds"] = time.perf_counter() - t1
 
 
 def _lp_bound(run: _Run) -> bool:
@@ -298,11 +430,16 @@ def _support_incumbent(run: _Run) -> None:
     run.offer(found.assignment)
 
 
-def _lagrangian_fixing(run: _Run) -> None:
-    """Remove the candidates whose Lagrangian bound falls below the incumbent.
+def _lagrangian_fixing(run: _Run, dominance: bool = False) -> None:
+    """Remove the candidates whose Lagrangian bound falls below the incumbent (and, with
+    ``dominance``, the dominated ones: :func:`mgc.solvers.reductions.undominated`).
 
     Forcing candidate c on robot j costs at most ``max_x gain_j(x | w) - gain(c | w)`` of the
     bound B(w); a candidate whose bound falls below the incumbent is in no better assignment.
+    A dominated candidate c (``q_c <= q_c'`` target by target, c' of the same robot) has
+    ``gain(c | w) <= gain(c' | w)``, so its dominator survives the fixing whenever it does:
+    some optimal assignment avoids both kinds of removed candidates, and only the fixed
+    ones need their bound (``excluded_bound``) kept beside the MIP's.
     The comparison allows for the rounding of the float64 gains (:func:`_rounding_slack`),
     so a candidate is removed only when its exact bound is below the incumbent.
     """
@@ -311,10 +448,17 @@ def _lagrangian_fixing(run: _Run) -> None:
     gains = marginal_gains(inst, run.lp.certificate)
     cand_bound = run.lp.bound - (robot_best_gains(inst, gains)[inst.robot_of] - gains)
     slack = _rounding_slack(inst, run.lp.bound)
-    keep = cand_bound + slack >= run.best_value
-    keep[inst.candidates_of(run.best)] = True
+    fixed = cand_bound + slack < run.best_value
+    fixed[inst.candidates_of(run.best)] = False
+    keep = ~fixed
+    if dominance:
+        undom = undominated(inst)
+        run.phases["dominated_candidates"] = int((keep & ~undom).sum())
+        keep &= undom
+        keep[inst.candidates_of(run.best)] = True
+    if fixed.any():
+        run.excluded_bound = float(cand_bound[fixed].max()) + slack
     if (~keep).any():
-        run.excluded_bound = float(cand_bound[~keep].max()) + slack
         run.work = Restriction.apply(inst, keep)
     run.phases["kept_candidates"] = int(keep.sum())
 
@@ -328,7 +472,8 @@ def _mip_bound(run: _Run, mip: _MipAnswer) -> float | None:
     return max(ans.dual_bound, run.excluded_bound)
 
 
-def _final_mip(run: _Run, warm_start: bool) -> None:
+def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
+               share: float = 1.0) -> None:
     """The MIP over the candidates left, seeded with the incumbent when the backend takes it.
 
     Its dual bound is HiGHS's (mapped back and rounded up by
@@ -339,6 +484,10 @@ def _final_mip(run: _Run, warm_start: bool) -> None:
     (:data:`TIGHT_MIP_OPTIONS`), and if that bound is wrong too it is discarded (the result
     keeps the certified bounds and says so). A deficit within the tolerance is HiGHS's gap
     tolerance: the bound is raised to the incumbent and the deficit recorded.
+
+    ``by_component``: when the candidates left fall into independent components (robots
+    that share no target), each is its own MIP, and one whose incumbent already meets its
+    share of B(w) needs none (:func:`_component_mips`). ``share``: of the time left.
     """
     if run.gap() <= OPTIMALITY_TOLERANCE:
         run.notes.append("the incumbent meets the LP bound: no branch and bound needed")
@@ -347,8 +496,15 @@ def _final_mip(run: _Run, warm_start: bool) -> None:
     if not run.has_time(work.instance):
         return
     start = run.best if warm_start and run.backend == "highs" else None
+    if by_component and run.lp is not None and run.lp.certificate is not None \
+            and run.aggregation is None:
+        groups = find_components(work.instance)
+        run.phases["mip_components"] = len(groups)
+        if len(groups) > 1:
+            _component_mips(run, work, groups, start is not None)
+            return
     t1 = time.perf_counter()
-    run.mip = _mip(run, work, time_limit=run.remaining(), start=start)
+    run.mip = _mip(run, work, time_limit=run.remaining(share), start=start, final=True)
     run.notes += run.mip.notes
     run.offer(run.mip.assignment)
     bound = _mip_bound(run, run.mip)
@@ -361,7 +517,7 @@ def _final_mip(run: _Run, warm_start: bool) -> None:
             retried = True
             again = _mip(run, work, time_limit=run.remaining(),
                          start=run.best if run.backend == "highs" else None,
-                         options=TIGHT_MIP_OPTIONS)
+                         options=TIGHT_MIP_OPTIONS, final=True)
             run.offer(again.assignment)
             bound = _mip_bound(run, again)
             if bound is not None and bound >= run.best_value - tolerance:
@@ -386,6 +542,97 @@ def _final_mip(run: _Run, warm_start: bool) -> None:
                              "value, rounded up")
             bound = value_upper(run.instance, run.best_value)
         run.upper["branch-and-bound"] = bound
+
+
+def _component_mips(run: _Run, work: Restriction, groups: list[np.ndarray],
+                    warm_start: bool) -> None:
+    """One MIP per independent component of ``work.instance``, closed ones skipped.
+
+    B(w) splits over components: with ``G_c = sum_{i in T_c} w_i + sum_{j in R_c} max_x
+    gain_j(x | w)`` for component c (its targets T_c and robots R_c), the restricted
+    instance's optimum is at most ``W_0 + sum_c min(G_c, MIP bound_c)`` (W_0 the w of the
+    targets no candidate left covers), since the components' values add up. A component
+    whose incumbent is within the tolerance of G_c is proven by the bound alone. The bound
+    of the whole run is the max of that sum (plus the rounding slack of B(w)) and the best
+    bound of a removed candidate; it is ``"branch-and-bound"`` (HiGHS's tolerances) when a
+    component's MIP bound entered it, ``"lp-components"`` (as rigorous as B(w)) otherwise.
+    A component's MIP bound below the value of a feasible assignment of it (beyond the
+    tolerance) is a solver failure: discarded for G_c, and said.
+    """
+    assert run.lp is not None and run.lp.certificate is not None and run.best is not None
+    t1 = time.perf_counter()
+    sub = work.instance
+    w = np.asarray(run.lp.certificate, dtype=np.float64)
+    best_gain = robot_best_gains(sub, marginal_gains(sub, w))
+    current = work.forward(run.best)
+    improved = current.copy()
+    parts = split(sub, groups)
+    sizes = np.array([p.instance.nnz + p.instance.n_candidates for p in parts], dtype=float)
+    total = float(w.sum())
+    answers: list[_MipAnswer] = []
+    closed = 0
+    unsolved = float(sizes.sum())
+    used_mip_bound = False
+    for i in np.argsort(-sizes, kind="stable"):  # largest first; each a share of the time left
+        part = parts[i]
+        own = float(w[part.targets].sum())
+        share_bound = own + float(best_gain[part.robots].sum())
+        mine = current[part.robots]
+        value = evaluate(part.instance, mine)
+        limit = _share(run, sizes[i] / unsolved)
+        unsolved -= sizes[i]
+        if relative_gap(value, share_bound) <= OPTIMALITY_TOLERANCE:
+            closed += 1
+            total += share_bound - own
+            continue
+        if not run.has_time(part.instance):
+            total += share_bound - own
+            continue
+        found = _mip(run, Restriction.identity(part.instance), time_limit=limit,
+                     start=mine if warm_start else None, final=True)
+        answers.append(found)
+        run.notes += found.notes
+        if found.assignment is not None:
+            v = evaluate(part.instance, found.assignment)
+            if v > value:
+                improved[part.robots], value = found.assignment, v
+        mip_bound = found.answer.dual_bound
+        tolerance = OPTIMALITY_TOLERANCE * max(abs(value), found.form.scale)
+        if mip_bound is not None and mip_bound < value - tolerance:
+            run.notes.append(f"solver failure: a component's MIP dual bound {mip_bound:.17g} is "
+                             f"below the value {value:.17g} of a feasible assignment; "
+                             "discarded -- its share of B(w) is used")
+            run.phases["mip_bound_discarded"] = True
+            mip_bound = None
+        if mip_bound is not None and mip_bound < share_bound:
+            used_mip_bound = True
+            total += max(mip_bound, value) - own
+        else:
+            total += share_bound - own
+    run.offer(work.invert(improved))
+    total += _rounding_slack(sub, total)
+    run.upper["branch-and-bound" if used_mip_bound else "lp-components"] = \
+        max(total, run.excluded_bound)
+    run.phases.update(mip_seconds=time.perf_counter() - t1, components_closed_by_bound=closed,
+                      component_mips=len(answers))
+    if answers:
+        run.mip = _merged(answers, total)
+
+
+def _merged(answers: list[_MipAnswer], bound: float) -> _MipAnswer:
+    """One answer standing for several component MIPs (the largest model's, with the limit
+    of any that hit one, summed work and the combined bound)."""
+    largest = max(answers, key=lambda a: a.form.A.nnz)
+    stopped = [a.answer for a in answers if a.answer.limit]
+    first = stopped[0] if stopped else largest.answer
+    stats = dict(first.stats)
+    stats["nodes"] = int(sum(a.answer.stats.get("nodes", 0) for a in answers))
+    merged = BackendAnswer(
+        raw_status=first.raw_status, limit=first.limit, finished=not stopped, values=None,
+        row_duals=None, objective=None, dual_bound=bound,
+        build_seconds=float(sum(a.answer.build_seconds for a in answers)),
+        solve_seconds=float(sum(a.answer.solve_seconds for a in answers)), stats=stats)
+    return _MipAnswer(merged, largest.form, None, [])
 
 
 def _assemble(run: _Run, method: str, fixing: bool) -> Result:
@@ -429,6 +676,7 @@ def _assemble(run: _Run, method: str, fixing: bool) -> Result:
         message += "; " + "; ".join(run.notes)
     stats: dict[str, Any] = {
         "formulation": run.formulation, "fixing": fixing, **run.phases,
+        "incumbents": dict(run.incumbents),
         "greedy_objective": run.seed.objective, "greedy_bound": run.seed.bound,
         "lp_bound": None if run.lp is None else run.lp.bound,
         "bound_from": bound_from, "bound_certified": bound_from != "branch-and-bound",
@@ -452,48 +700,122 @@ def _assemble(run: _Run, method: str, fixing: bool) -> Result:
                   stats=stats, certificate=certificate)
 
 
-def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: float | None,
-         formulation: str, warm_start: bool, fixing: bool,
-         options: dict[str, Any] | None) -> Result:
-    run = _Run(instance, backend_name, check_choice("formulation", formulation, KINDS), options,
-               time_limit)
-    check_options(options)  # HiGHS options, whichever path (cvxpy's MIP solver is HiGHS)
-    with Progress(4 if fixing else 2, method) as progress:  # a bar on a terminal only
+@dataclass(frozen=True)
+class _Plan:
+    """What the pipeline runs (the ``ilp`` options after checking)."""
+
+    method: str
+    backend: str
+    formulation: str
+    warm_start: bool
+    fixing: bool
+    options: dict[str, Any] | None
+    dominance: bool
+    components: bool
+    aggregate: bool
+    incumbents: bool
+    support: bool
+    heuristics: bool
+
+
+def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
+    """The pipeline of the module docstring; each step only while the gap is open."""
+    run = _Run(instance, plan.backend, plan.formulation, plan.options, time_limit,
+               heuristics=plan.heuristics)
+    with Progress(5 if plan.fixing else 2, plan.method) as progress:  # a bar on a terminal only
         progress.start("greedy")
         _greedy_seed(run)
-        if fixing:
+        if plan.aggregate:
+            agg = Aggregation.apply(instance)
+            if agg.useful:
+                progress.step("MIP (interchangeable robots aggregated)")
+                return _aggregated(run, agg, plan, time_limit)
+        lp_ok = False
+        if plan.fixing:
             progress.step("LP relaxation")
-            if _lp_bound(run):
-                progress.step("MIP on the LP's support")
+            lp_ok = _lp_bound(run)
+            progress.step("MIP on the LP's support")
+            if lp_ok and plan.support and run.gap() > OPTIMALITY_TOLERANCE:
                 _support_incumbent(run)
-                _lagrangian_fixing(run)
-            else:
-                progress.step()
+            progress.step("heuristics")
+        if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
+            _local_search_incumbent(run)
+            if time_limit is not None:  # the rest of best's incumbents: never less than best
+                _non_oblivious_incumbent(run)
+                if lp_ok:
+                    _lp_round_incumbent(run)
+        if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:
+            _lagrangian_fixing(run, plan.dominance)
         progress.step("MIP")
-        _final_mip(run, warm_start)
+        _final_mip(run, plan.warm_start, plan.components)
         progress.step()
-    return _assemble(run, method, fixing)
+    return _assemble(run, plan.method, plan.fixing)
+
+
+def _aggregated(run: _Run, agg: Aggregation, plan: _Plan, time_limit: float | None) -> Result:
+    """Interchangeable robots: greedy's incumbent, then the aggregated (MCLP) model at once.
+
+    The LP steps, dominance and the heuristics before the MIP are left out here: on the MCLP
+    family they cost more than they save (``benchmarks/results/exact_families.md``: without
+    the heuristics 0.80x the time, without dominance 0.87x; the model has no p!
+    symmetry left to fix). Under a time limit the MIP gets 80% of it and, if it stops
+    short, ``best``'s local searches the rest, so the result is never below ``best``'s.
+    """
+    run.aggregation = agg
+    run.phases["aggregated_robots"] = run.instance.n_robots - len(agg.classes)
+    limited = time_limit is not None and plan.incumbents
+    _final_mip(run, plan.warm_start, share=0.8 if limited else 1.0)
+    if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
+        _local_search_incumbent(run)
+        if time_limit is not None:
+            _non_oblivious_incumbent(run)
+    return _assemble(run, plan.method, plan.fixing)
+
+
+def _ilp(instance: Instance, method: str, backend_name: str, *, time_limit: float | None,
+         formulation: str, warm_start: bool, fixing: bool,
+         options: dict[str, Any] | None, dominance: bool = False, components: bool = False,
+         aggregate: bool = False, incumbents: bool = False, support: bool = True,
+         heuristics: bool = True) -> Result:
+    plan = _Plan(method, backend_name, check_choice("formulation", formulation, FORMULATIONS),
+                 warm_start, fixing, options, dominance, components, aggregate, incumbents,
+                 support, heuristics)
+    check_options(options)  # HiGHS options, whichever path (cvxpy's MIP solver is HiGHS)
+    return _core(instance, plan, time_limit)
 
 
 def ilp(instance: Instance, *, time_limit: float | None = None,
-        formulation: FormulationKind = "assignment", warm_start: bool = True, fixing: bool = True,
+        formulation: FormulationKind = "auto", warm_start: bool = True, fixing: bool = True,
+        dominance: bool = True, components: bool = True, aggregate: bool = True,
+        incumbents: bool = True, support: bool = True, heuristics: bool = False,
         options: dict[str, Any] | None = None) -> Result:
-    """Exact optimum with HiGHS (branch and cut), after LP-guided reductions.
+    """Exact optimum with HiGHS (branch and cut), after structural and LP-guided reductions.
 
-    Pipeline (``fixing=True``, the default; see the module docstring): greedy; the LP
-    relaxation, whose duals w certify ``OPT <= B(w)``; the MIP restricted to the LP's
-    support, for a strong incumbent I; Lagrangian fixing -- candidate c of robot j is
-    removed when ``B(w) - (max_x gain_j(x | w) - gain(c | w)) < I``; finally the MIP over
-    what is left, seeded with I. The bound reported is ``min(greedy's, B(w), max(MIP bound,
-    best bound of a removed candidate))``: each term is a proven upper bound on OPT.
-    ``fixing=False`` gives HiGHS the whole model at once.
+    Structure first (:mod:`mgc.solvers.reductions`; each preserves the optimum):
+    ``dominance`` removes candidates dominated by another of the same robot;
+    ``components`` solves the robots that share no target separately and adds up values
+    and bounds; ``aggregate`` merges interchangeable robots (equal candidate sets) into one
+    binary per distinct candidate (the MCLP model), removing their symmetry.
+
+    Then per component (``fixing=True``, the default; see the module docstring): greedy
+    (and, with ``incumbents``, local search from it); the LP relaxation, whose duals w
+    certify ``OPT <= B(w)`` (``incumbents``: lp-round of its solution and local search
+    from that -- the incumbents of ``best``); the MIP restricted to the LP's support, for a
+    strong incumbent I; Lagrangian fixing -- candidate c of robot j is removed when
+    ``B(w) - (max_x gain_j(x | w) - gain(c | w)) < I``; finally the MIP over what is left,
+    seeded with I. The bound reported is ``min(greedy's, B(w), max(MIP bound, best bound of
+    a removed candidate))`` per component, summed. ``fixing=False`` gives HiGHS the whole
+    model at once. Aggregated components skip the LP steps (their model is small).
 
     Guarantee: ``objective <= OPT <= bound``; ``status == "optimal"`` iff the relative gap is
     at most 1e-9. ``options`` go to HiGHS (e.g. ``{"mip_heuristic_effort": 0.1}``);
-    ``formulation`` is ``"assignment"`` (default; see the benchmark) or ``"threshold"``.
+    ``formulation`` is ``"auto"`` (default: the model with fewer nonzeros,
+    :func:`choose_formulation`), ``"assignment"`` or ``"threshold"``.
     """
     return _ilp(instance, "ilp", "highs", time_limit=time_limit, formulation=formulation,
-                warm_start=warm_start, fixing=fixing, options=options)
+                warm_start=warm_start, fixing=fixing, options=options, dominance=dominance,
+                components=components, aggregate=aggregate, incumbents=incumbents,
+                support=support, heuristics=heuristics)
 
 
 def ilp_cvxpy(instance: Instance, *, time_limit: float | None = None,
@@ -512,18 +834,27 @@ GUARANTEE = Guarantee(
     "doi:10.1007/s12532-017-0130-5)", "1", one)
 
 _OPTIONS = {
-    "formulation": "the MIP model: assignment (y_ci <= s_c) or threshold (levels per target)",
+    "formulation": "the MIP model: auto (the one with fewer nonzeros), assignment "
+                   "(y_ci <= s_c) or threshold (levels per target)",
     "options": "HiGHS options, e.g. {'mip_heuristic_effort': 0.1}",
 }
 
 METHODS = (
     Method("ilp", ilp, "exact", GUARANTEE,
-           "HiGHS after LP-guided reductions: certified LP bound, the MIP over the LP's support "
-           "for an incumbent, Lagrangian fixing of candidates that cannot beat it, then the MIP "
-           "seeded with the incumbent",
+           "HiGHS after structural and LP-guided reductions: interchangeable robots aggregated "
+           "(MCLP model), certified LP bound, the MIP over the LP's support and best's "
+           "heuristics for an incumbent, Lagrangian fixing and dominance, then one MIP per "
+           "independent component (none where B(w) closes it), seeded with the incumbent",
            option_help={**_OPTIONS, "warm_start": "give HiGHS the incumbent as a MIP start",
-                        "fixing": "run the LP-guided reductions (False: the whole model at once)"},
-           version="2", prepare=combine(greedy_kernel, highs)),
+                        "fixing": "run the LP-guided reductions (False: the whole model at once)",
+                        "dominance": "remove candidates dominated by another of the same robot",
+                        "components": "solve robots that share no target separately",
+                        "aggregate": "merge robots with equal candidate sets (MCLP model)",
+                        "incumbents": "local search and lp-round incumbents before the MIP",
+                        "support": "the MIP over the LP's support, for an incumbent",
+                        "heuristics": "keep HiGHS's primal heuristics in a MIP seeded with the "
+                                      "incumbent (default: off)"},
+           version="3", prepare=combine(greedy_kernel, highs)),
     Method("ilp-cvxpy", ilp_cvxpy, "exact", GUARANTEE,
            "the same model through cvxpy (HiGHS), without reductions: an independent "
            "cross-check", option_help=_OPTIONS, version="2",

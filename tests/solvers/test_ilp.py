@@ -43,7 +43,8 @@ def test_fixing_removes_candidates_and_stays_exact(seed):
     # dense footprints: the LP is fractional, fixing has work to do
     inst = geometric(8, 9, 60, motion="radial", samples=1, c=1.0, rng=seed, area_per_robot=6.0,
                      radius=3.0)
-    piped = mgc.solve(inst, method="ilp")
+    # no incumbents beyond greedy's, no support MIP: the gap is open when fixing runs
+    piped = mgc.solve(inst, method="ilp", incumbents=False, support=False)
     direct = mgc.solve(inst, method="ilp", fixing=False)
     assert piped.status is mgc.Status.OPTIMAL
     assert piped.objective == pytest.approx(direct.objective, abs=1e-9)
@@ -130,7 +131,8 @@ def test_a_finished_solve_that_cannot_close_the_gap_is_approximate_not_a_limit(m
                              solve_seconds=0.0)
 
     monkeypatch.setattr(ilp_module, "backend", lambda name: finished_with_a_gap)
-    r = mgc.solve(inst, method="ilp", fixing=False)
+    # no local search: it would find the optimum 2.0 and meet the bound
+    r = mgc.solve(inst, method="ilp", fixing=False, incumbents=False)
     assert r.status is mgc.Status.APPROXIMATE and r.limit is None
     assert "not proven optimal" in r.message and r.bound == pytest.approx(1.5)
 
@@ -163,6 +165,20 @@ def test_a_dual_bound_below_a_feasible_value_is_re_solved_then_used(monkeypatch)
     assert len(calls) == 2 and calls[1]["mip_feasibility_tolerance"] == 1e-9
     assert r.status is mgc.Status.OPTIMAL and r.bound == 2.0 and r.objective == 2.0
     assert "tighter tolerances" in r.message and r.stats["discarded_mip_bound"] == 1.5
+
+
+def test_the_final_mip_runs_without_presolve_unless_the_caller_says(monkeypatch):
+    """FINAL_MIP_OPTIONS (presolve off) go to the final MIP only, under the caller's options."""
+    import mgc.solvers.ilp as ilp_module
+
+    inst = mgc.Instance.from_covers([[{0: 1.1}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
+    solve, calls = _lying_backend(inst, [2.0])
+    monkeypatch.setattr(ilp_module, "backend", lambda name: solve)
+    r = mgc.solve(inst, method="ilp", fixing=False)
+    assert r.status is mgc.Status.OPTIMAL and calls[-1]["presolve"] == "off"
+    calls.clear()
+    mgc.solve(inst, method="ilp", fixing=False, options={"presolve": "on"})
+    assert calls[-1]["presolve"] == "on"
 
 
 def test_a_dual_bound_that_stays_wrong_is_discarded(monkeypatch):
