@@ -35,24 +35,38 @@ def _wait_for(predicate, timeout: float, what: str, procs=()) -> None:
 
 
 def _stop(procs: list[subprocess.Popen], address: str | None) -> None:
-    """Ask the scheduler to shut the cluster down; then terminate, then kill, what is left."""
-    if address is not None and any(p.poll() is None for p in procs):
+    """Ask the scheduler (``procs[0]``) to shut the cluster down; then terminate, then kill,
+    what is left. A dead scheduler is not asked (a client would wait out its timeout: its
+    workers are terminated at once), and the waits are shared by all the processes, not
+    taken one after another."""
+    asked = False
+    if address is not None and procs and procs[0].poll() is None \
+            and any(p.poll() is None for p in procs):
         from distributed import Client
 
         try:
             with Client(address, timeout=10, set_as_default=False) as client:
                 client.shutdown()
+            asked = True
         except (OSError, TimeoutError):
             pass
+
+    def wait_all(seconds: float) -> None:
+        end = time.monotonic() + seconds
+        for p in procs:
+            try:
+                p.wait(timeout=max(0.0, end - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                pass
+
+    if asked:
+        wait_all(5.0)
     for p in procs:
-        try:
-            p.wait(timeout=5)
-        except subprocess.TimeoutExpired:
+        if p.poll() is None:
             p.terminate()
+    wait_all(5.0)
     for p in procs:
-        try:
-            p.wait(timeout=5)
-        except subprocess.TimeoutExpired:
+        if p.poll() is None:
             p.kill()
             p.wait(timeout=10)
 

@@ -319,11 +319,22 @@ class _Run:
                 while (queue or suspects or pending or self.waiting) and not broken:
                     window = 1 if suspects else 2 * slots
                     while len(pending) < window and (suspects or (queue and not suspects)):
-                        job = suspects.popleft() if suspects else queue.popleft()
+                        from_suspects = bool(suspects)
+                        job = suspects.popleft() if from_suspects else queue.popleft()
                         if job.key in self.rows or not self.claim(job):
                             continue
+                        try:
+                            future = executor.submit(execute, job)
+                        except BrokenProcessPool:
+                            # A worker died since the last wait (a job in flight killed it):
+                            # this job never ran; it goes back, and the pool is renewed.
+                            (suspects if from_suspects else queue).appendleft(job)
+                            broken = True
+                            break
                         self.attempts[job.key] = self.attempts.get(job.key, 0) + 1
-                        pending[executor.submit(execute, job)] = job
+                        pending[future] = job
+                    if broken:
+                        break
                     if not pending:
                         if self.waiting and not queue and not suspects:
                             time.sleep(0.5)  # another run holds the rest: wait for its rows

@@ -93,6 +93,40 @@ def test_a_job_that_kills_its_worker_is_the_only_error(tmp_path, small_instances
     assert report.outcomes[2].error == "the worker process died while running this job"
 
 
+def test_a_pool_that_breaks_between_submits_loses_no_job(tmp_path, small_instances, monkeypatch):
+    """A worker that dies while jobs are being submitted makes the *next* submit raise
+    BrokenProcessPool; that job never ran, so it is queued again, not failed (this race
+    made the test above fail about one run in ten)."""
+    from concurrent.futures import Future
+    from concurrent.futures.process import BrokenProcessPool
+    from contextlib import contextmanager
+
+    import mgc.studies.runner as runner
+    from mgc.studies.jobs import execute
+
+    submits = []
+
+    class BreaksOnce:
+        def submit(self, fn, job):
+            submits.append(job.key)
+            if len(submits) == 2:
+                raise BrokenProcessPool("a child process terminated abruptly")
+            future = Future()
+            future.set_result(execute(job))
+            return future
+
+    @contextmanager
+    def fake_executor(**kwargs):
+        yield BreaksOnce(), 2
+
+    monkeypatch.setattr(runner, "open_executor", fake_executor)
+    jobs = _solve_jobs(small_instances[:2], methods=("greedy", "brute-force"))
+    with Store(tmp_path / "s.sqlite") as store:
+        report = run_jobs(jobs, store=store, workers=2)
+    assert [o.ok for o in report.outcomes] == [True] * len(jobs)
+    assert submits.count(submits[1]) == 2  # the refused submit was made again
+
+
 def test_bad_runner_arguments(small_instances):
     jobs = _solve_jobs(small_instances[:1], methods=("greedy",))
     with Store(":memory:") as store:
