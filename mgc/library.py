@@ -6,15 +6,19 @@ is data of the repository, not of the installed package. :func:`library_path` fi
 
 1. the folder named by the environment variable ``MGC_INSTANCES``;
 2. ``instances/`` beside the package (a clone with an editable install);
-3. ``instances/`` in the current folder (a clone in which mgc was installed with
-   ``pip install .``, so the package itself lives in site-packages).
+3. ``instances/`` of the mgc clone the current folder is in: the current folder or the
+   nearest folder above it whose ``pyproject.toml`` names the project ``mgc`` (a clone in
+   which mgc was installed with ``pip install .``, so that the package itself lives in
+   site-packages; run from the clone's root, ``notebooks/`` or ``analysis/``).
 
-A folder counts only when it holds ``solutions.json``.
+A folder counts only when it holds ``solutions.json``. No other folder above the current one
+is looked at: a ``solutions.json`` lying about is never taken for the library's.
 """
 
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 from mgc.errors import InvalidArgumentError
@@ -28,9 +32,27 @@ ENVIRONMENT_VARIABLE = "MGC_INSTANCES"
 BESIDE_PACKAGE = Path(__file__).resolve().parents[1] / "instances"
 
 
+_PROJECT = re.compile(r'^name\s*=\s*["\']mgc["\']\s*$', re.M)
+
+
+def _clone_root(start: Path) -> Path | None:
+    """The nearest folder from ``start`` up whose pyproject.toml names the project mgc."""
+    for folder in (start, *start.parents):
+        project = folder / "pyproject.toml"
+        try:
+            if project.is_file() and _PROJECT.search(project.read_text(errors="replace")):
+                return folder
+        except OSError:
+            return None
+    return None
+
+
 def _candidates() -> list[Path]:
     env = os.environ.get(ENVIRONMENT_VARIABLE)
-    return ([Path(env)] if env else []) + [BESIDE_PACKAGE, Path.cwd() / "instances"]
+    here = Path.cwd()
+    clone = _clone_root(here)
+    return ([Path(env)] if env else []) + [BESIDE_PACKAGE, here / "instances"] + (
+        [clone / "instances"] if clone is not None else [])
 
 
 def find_library() -> Path | None:

@@ -44,3 +44,25 @@ def test_a_folder_without_solutions_does_not_count(tmp_path, monkeypatch):
     monkeypatch.setattr(library, "BESIDE_PACKAGE", tmp_path / "none")
     monkeypatch.chdir(tmp_path)
     assert library.find_library() is None
+
+
+def test_the_clone_is_found_from_a_folder_inside_it(tmp_path, monkeypatch):
+    """Jupyter runs a notebook in notebooks/: the clone's instances/ is found from there."""
+    monkeypatch.delenv(library.ENVIRONMENT_VARIABLE, raising=False)
+    monkeypatch.setattr(library, "BESIDE_PACKAGE", tmp_path / "site-packages" / "instances")
+    clone = tmp_path / "clone"
+    lib = _fake_library(clone / "instances")
+    (clone / "pyproject.toml").write_text('[project]\nname = "mgc"\nversion = "0.1.0"\n')
+    (clone / "notebooks").mkdir()
+    monkeypatch.chdir(clone / "notebooks")
+    assert library.find_library().resolve() == lib.resolve()
+
+
+def test_a_solutions_file_above_that_is_not_a_clone_is_ignored(tmp_path, monkeypatch):
+    monkeypatch.delenv(library.ENVIRONMENT_VARIABLE, raising=False)
+    monkeypatch.setattr(library, "BESIDE_PACKAGE", tmp_path / "site-packages" / "instances")
+    _fake_library(tmp_path / "planted" / "instances")
+    (tmp_path / "planted" / "pyproject.toml").write_text('[project]\nname = "other"\n')
+    (tmp_path / "planted" / "work").mkdir()
+    monkeypatch.chdir(tmp_path / "planted" / "work")
+    assert library.find_library() is None

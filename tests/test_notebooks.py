@@ -49,6 +49,9 @@ def test_notebook_runs_in_a_jupyter_kernel(path, tmp_path, monkeypatch):
     scratch = tmp_path / "tmp"
     scratch.mkdir()
     monkeypatch.setenv("TMPDIR", str(scratch))  # the kernel's temporary files
+    # The kernel runs in a temporary folder, outside the clone, and CI installs mgc with
+    # `pip install .` (the package in site-packages): name the clone's library.
+    monkeypatch.setenv("MGC_INSTANCES", str(Path(__file__).resolve().parents[1] / "instances"))
     work = tmp_path / "work"
     work.mkdir()
     nb = nbformat.read(path, as_version=4)

@@ -11,7 +11,8 @@ the objective, the bound, and the ratios to the **best known value** of that ins
 Known values come only from the solutions file named with ``solutions=`` (``mgc compare
 --solutions FILE``) or, without one, from the instance library of this mgc checkout
 (``solutions.json`` of :func:`mgc.library.find_library`: ``$MGC_INSTANCES``,
-``instances/`` beside the package or in the current folder; format ``mgc-solutions``), and an instance is matched **only by its content hash**
+``instances/`` beside the package, in the current folder or in the mgc clone it is in;
+format ``mgc-solutions``), and an instance is matched **only by its content hash**
 (:attr:`mgc.Instance.content_hash`): never by its file name or path, and never from a
 ``solutions.json`` that happens to lie in some folder above the instance (a planted file
 cannot rate a result). In an entry, ``"optimum": {"value", "tag", "bound"}`` gives the value,
