@@ -3,18 +3,17 @@
 from __future__ import annotations
 
 import json
-import os
 import signal
 import sqlite3
 import subprocess
 import sys
-import time
 
 import pytest
 
 from mgc.errors import InvalidArgumentError
 from mgc.sim import sweep as sw
 from mgc.studies import Store
+from mgc.testing.processes import kill_when
 
 TIMING = ("wall_seconds", "planner_seconds", "planner_seconds_by_round", "job_seconds")
 
@@ -158,27 +157,8 @@ def test_sigkill_midway_then_resume_recomputes_nothing(tmp_path):
     store = tmp_path / "s.sqlite"
     cmd = [sys.executable, "-m", "mgc", "sweep", str(cfg), "--workers", "1", "--store",
            str(store), "--json", "--no-progress"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            stdin=subprocess.DEVNULL, start_new_session=True)
-    try:
-        deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and proc.poll() is None:
-            try:
-                if store.exists() and len(_rows(store)) >= 3:
-                    break
-            except sqlite3.OperationalError:
-                pass
-            time.sleep(0.02)
-        assert proc.poll() is None, "the sweep finished before it could be killed"
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=30)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait(timeout=30)
-        proc.stdout.close()
-        proc.stderr.close()
-    assert proc.returncode == -signal.SIGKILL
+    code = kill_when(cmd, lambda: store.exists() and len(_rows(store)) >= 3, timeout=120)
+    assert code == -signal.SIGKILL
     before = _rows(store)
     assert 3 <= len(before) < 16
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=300,

@@ -8,13 +8,13 @@ import signal
 import sqlite3
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
 
 import mgc
 from mgc.studies import Job, Store, run_jobs
+from mgc.testing.processes import kill_when
 
 KEYS = ("status", "objective", "upper_bound", "assignment", "method")
 
@@ -204,30 +204,9 @@ def test_sigkill_midway_then_resume_loses_and_recomputes_nothing(tmp_path):
     cmd = [sys.executable, "-m", "mgc", "compare", *files, "--methods", "greedy,brute-force",
            "--workers", "1", "--store", str(store_path), "--json", "--no-progress"]
     total = 2 * len(files)
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            stdin=subprocess.DEVNULL, start_new_session=True)
-    try:
-        deadline = time.monotonic() + 60
-        count = 0
-        while time.monotonic() < deadline and proc.poll() is None:
-            if store_path.exists():
-                try:
-                    count = len(_store_rows(store_path))
-                except sqlite3.OperationalError:  # the file is being created
-                    count = 0
-                if count >= 5:
-                    break
-            time.sleep(0.02)
-        assert proc.poll() is None, "the run finished before it could be killed"
-        os.killpg(proc.pid, signal.SIGKILL)  # the compare process and its workers
-        proc.wait(timeout=30)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait(timeout=30)
-        proc.stdout.close()
-        proc.stderr.close()
-    assert proc.returncode == -signal.SIGKILL
+    code = kill_when(cmd, lambda: store_path.exists() and len(_store_rows(store_path)) >= 5,
+                     timeout=60)
+    assert code == -signal.SIGKILL
     with Store(store_path, readonly=True) as store:
         assert store.integrity_check() == "ok"
     before = _store_rows(store_path)
