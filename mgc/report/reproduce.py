@@ -219,7 +219,7 @@ def _simulation(out: Output, preset: str | dict[str, Any], store: Any, workers: 
         out.claim(name)
     st = res["study"]
     p = st["params"]
-    cl = [Claim(c["claim"], bool(c["held"]), c["evidence"]) for c in res["claims"]]
+    cl = [Claim(c["claim"], c["held"], c["evidence"]) for c in res["claims"]]
     text = [
         "Section VI with the simulator (`mgc.sim`): 8 robots at 3.5 m over 50 targets in a "
         "20 m world by default, rounds of 2 s, greedy in the loop; every trial is a study job "
@@ -227,8 +227,8 @@ def _simulation(out: Output, preset: str | dict[str, Any], store: Any, workers: 
         "differences are paired). A claim holds when its paired 95% confidence interval is on "
         "the claimed side of 0.",
         f"{p['trials']} trials a point, {p['rounds']} rounds a trial"
-        + (" -- too few trials for every interval to settle: claims marked NOT held here "
-           "may hold with the full run." if p["trials"] < 10 else "."),
+        + (" -- too few trials for every interval to settle: the claims marked undecided "
+           "here are settled by the full run (20 trials a point)." if p["trials"] < 10 else "."),
     ]
     figs = [Figure("sim_fig4", "Fig. 4 reproduced: targets tracked and quality against the "
                    "team size.", tuple(formats)),

@@ -104,6 +104,17 @@ def _significant(d: dict) -> int:
     return 1 if d["low"] > 0 else (-1 if d["high"] < 0 else 0)
 
 
+def _verdict(signs: Sequence[int], *, also: bool = True) -> bool | None:
+    """A claim's verdict from the significance (+1 for the claim, -1 against, 0 open) of
+    each comparison it rests on: True when every one is significant for it (and ``also``),
+    False when any is significant against it, None (undecided) otherwise: too few trials
+    for the intervals to settle are not evidence against a claim."""
+    signs = list(signs)
+    if any(x < 0 for x in signs):
+        return False
+    return True if also and all(x > 0 for x in signs) else None
+
+
 # ---------------------------------------------------------------------------- studies
 def fig4(*, robots: Sequence[int] = ROBOTS, speeds: Sequence[float] = SPEEDS, trials: int = 20,
          rounds: int = 50, targets: int = 50, store: Any, workers: int | None = None,
@@ -272,7 +283,10 @@ def robustness(*, motions: Sequence[str] = ("constant-velocity", "random-walk"),
 # ---------------------------------------------------------------------------- claims
 def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
            rob: dict | None = None) -> list[dict[str, Any]]:
-    """Each qualitative claim, whether it held, and the numbers behind the verdict."""
+    """Each qualitative claim, whether it held, and the numbers behind the verdict:
+    ``held`` is True (every paired 95% interval it rests on is on the claimed side of 0),
+    False (one is on the other side, or a mean goes the wrong way where no interval is
+    taken) or None (undecided: some interval still contains 0)."""
     rows, ks, vs = f4["rows"], f4["robots"], f4["speeds"]
     out = []
 
@@ -285,7 +299,8 @@ def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
         ends = {v: paired(trials_at(max(ks), v), trials_at(min(ks), v), metric) for v in vs}
         positive = sum(d["mean"] > 0 for d in steps)
         sig = sum(_significant(d) > 0 for d in steps)
-        held = positive == len(steps) and all(_significant(d) > 0 for d in ends.values())
+        held = _verdict([_significant(d) for d in ends.values()]
+                        + [min(0, _significant(d)) for d in steps], also=positive == len(steps))
         out.append({
             "claim": f"more robots track more ({label}, Fig. 4({'a' if label == 'tracked' else 'b'}))",
             "held": held,
@@ -302,7 +317,9 @@ def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
         sig_ends = sum(_significant(d) > 0 for d in ends.values())
         out.append({
             "claim": "faster targets: fewer tracked (Fig. 4(a))",
-            "held": positive == len(steps) and sig_ends == len(ends),
+            "held": _verdict([_significant(d) for d in ends.values()]
+                             + [min(0, _significant(d)) for d in steps],
+                             also=positive == len(steps)),
             "evidence": (f"{positive}/{len(steps)} speed increases lower the mean tracked; "
                          f"v={min(vs):g} minus v={max(vs):g} m/s significant for "
                          f"{sig_ends}/{len(ends)} team sizes: " + ", ".join(
@@ -314,7 +331,7 @@ def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
                     for s in f5["speeds"].values())
     out.append({
         "claim": f"the tracked count falls as the targets spread (Fig. 5, {f5['robots']} robots)",
-        "held": spread_up and all(_significant(d) > 0 for d in drops.values()),
+        "held": _verdict([_significant(d) for d in drops.values()], also=spread_up),
         "evidence": "first minus last round tracked: " + ", ".join(
             f"v={v:g}: {d['mean']:+.3g} [{d['low']:.3g}, {d['high']:.3g}] (spread "
             f"{f5['speeds'][v]['spread_first_last'][0]:.2f} -> "
@@ -327,7 +344,7 @@ def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
                     q for q in pl["points"] if q["robots"] == p["robots"] and q["planner"] == "greedy")
                 out.append({
                     "claim": f"(new) the exact planner tracks more than greedy ({p['robots']} robots)",
-                    "held": _significant(d) > 0,
+                    "held": _verdict([_significant(d)]),
                     "evidence": (f"ilp minus greedy tracked {d['mean']:+.3g} "
                                  f"[{d['low']:.3g}, {d['high']:.3g}]; planner "
                                  f"{p['planner_ms_per_round']['mean']:.3g} vs "
@@ -339,7 +356,7 @@ def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
                     d = p["tracked_minus_greedy"]
                     out.append({
                         "claim": f"(new) greedy tracks more than {base_name} ({p['robots']} robots)",
-                        "held": _significant(d) < 0,
+                        "held": _verdict([-_significant(d)]),
                         "evidence": f"greedy minus {base_name}: {-d['mean']:+.3g} "
                                     f"[{-d['high']:.3g}, {-d['low']:.3g}]",
                     })
@@ -368,7 +385,7 @@ def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
                 ds = var[key]
                 out.append({
                     "claim": f"(robustness, {name}) {what}",
-                    "held": all(_significant(d) > 0 for d in ds.values()),
+                    "held": _verdict([_significant(d) for d in ds.values()]),
                     "evidence": ", ".join(f"{fmt.format(x)}: {d['mean']:+.3g} [{d['low']:.3g}, "
                                           f"{d['high']:.3g}]" for x, d in ds.items()),
                 })
@@ -499,7 +516,8 @@ def markdown(f4, f5, pl, alt, rob, cl, seconds: float, command: str) -> str:
              "inverse of the minimum distance along the trajectory.", "",
              "## The paper's claims", "", "| claim | held? | evidence |", "|---|---|---|"]
     for c in cl:
-        lines.append(f"| {c['claim']} | {'**yes**' if c['held'] else '**no**'} | {c['evidence']} |")
+        verdict = {True: "**yes**", False: "**no**", None: "undecided"}[c["held"]]
+        lines.append(f"| {c['claim']} | {verdict} | {c['evidence']} |")
     lines += ["", "## Fig. 4(a): targets tracked (of 50), greedy", "",
               "| robots | " + " | ".join(f"v = {v:g} m/s" for v in f4["speeds"]) + " |",
               "|---" * (1 + len(f4["speeds"])) + "|"]

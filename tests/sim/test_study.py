@@ -61,7 +61,7 @@ def test_study_tables_claims_and_figures(tiny_study, tmp_path):
     assert high["footprint_radius"] > low["footprint_radius"]
     assert len(alt["free"]) == 2 and all(1.0 <= f["mean_altitude"]["mean"] <= 9.0 for f in alt["free"])
     cl = st.claims(f4, f5, pl, alt, rob)
-    assert {type(c["held"]) for c in cl} == {bool} and len(cl) == 11
+    assert {type(c["held"]) for c in cl} <= {bool, type(None)} and len(cl) == 11
     assert next(c for c in cl if "each target seen worse" in c["claim"])["held"]
     md = st.markdown(f4, f5, pl, alt, rob, cl, 1.0, "tiny")
     assert "| claim | held? | evidence |" in md and "## Fig. 4(a)" in md
@@ -123,5 +123,18 @@ def test_write_simulation_section_tiny(tmp_path):
     assert sorted(res["figures"]) == sorted(f"{s}.{e}" for s in st.FIGURES for e in ("png", "svg"))
     for name in res["figures"] + res["tables"]:
         assert (tmp_path / name).stat().st_size > 100
-    assert all(isinstance(c["held"], bool) for c in res["claims"])
+    assert all(c["held"] in (True, False, None) for c in res["claims"])
     assert "| claim | held? | evidence |" in res["markdown"]
+
+
+def test_a_claim_is_undecided_until_its_intervals_settle():
+    """Too few trials (intervals containing 0) are not evidence against a claim: undecided,
+    not 'no'; an interval on the wrong side is."""
+    st = _load()
+    assert st._verdict([1, 1]) is True
+    assert st._verdict([1, 0]) is None
+    assert st._verdict([1, -1]) is False
+    assert st._verdict([1, 1], also=False) is None  # a mean the wrong way, not significant
+    assert st._verdict([0, -1], also=False) is False
+    ci = {"mean": 0.5, "low": -0.1, "high": 1.1}
+    assert st._significant(ci) == 0 and st._verdict([st._significant(ci)]) is None
