@@ -104,13 +104,14 @@ def _significant(d: dict) -> int:
     return 1 if d["low"] > 0 else (-1 if d["high"] < 0 else 0)
 
 
-def _verdict(signs: Sequence[int], *, also: bool = True) -> bool | None:
+def _verdict(signs: Sequence[int], *, also: bool = True, against: Sequence[int] = ()) -> bool | None:
     """A claim's verdict from the significance (+1 for the claim, -1 against, 0 open) of
-    each comparison it rests on: True when every one is significant for it (and ``also``),
-    False when any is significant against it, None (undecided) otherwise: too few trials
-    for the intervals to settle are not evidence against a claim."""
+    each comparison it rests on (``signs``) and of comparisons that can only refute it
+    (``against``): True when every one of ``signs`` is significant for it (and ``also``),
+    False when any comparison is significant against it, None (undecided) otherwise: too
+    few trials for the intervals to settle are not evidence against a claim."""
     signs = list(signs)
-    if any(x < 0 for x in signs):
+    if any(x < 0 for x in signs) or any(x < 0 for x in against):
         return False
     return True if also and all(x > 0 for x in signs) else None
 
@@ -299,8 +300,8 @@ def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
         ends = {v: paired(trials_at(max(ks), v), trials_at(min(ks), v), metric) for v in vs}
         positive = sum(d["mean"] > 0 for d in steps)
         sig = sum(_significant(d) > 0 for d in steps)
-        held = _verdict([_significant(d) for d in ends.values()]
-                        + [min(0, _significant(d)) for d in steps], also=positive == len(steps))
+        held = _verdict([_significant(d) for d in ends.values()], also=positive == len(steps),
+                        against=[_significant(d) for d in steps])
         out.append({
             "claim": f"more robots track more ({label}, Fig. 4({'a' if label == 'tracked' else 'b'}))",
             "held": held,
@@ -317,9 +318,8 @@ def claims(f4: dict, f5: dict, pl: dict | None = None, alt: dict | None = None,
         sig_ends = sum(_significant(d) > 0 for d in ends.values())
         out.append({
             "claim": "faster targets: fewer tracked (Fig. 4(a))",
-            "held": _verdict([_significant(d) for d in ends.values()]
-                             + [min(0, _significant(d)) for d in steps],
-                             also=positive == len(steps)),
+            "held": _verdict([_significant(d) for d in ends.values()], also=positive == len(steps),
+                             against=[_significant(d) for d in steps]),
             "evidence": (f"{positive}/{len(steps)} speed increases lower the mean tracked; "
                          f"v={min(vs):g} minus v={max(vs):g} m/s significant for "
                          f"{sig_ends}/{len(ends)} team sizes: " + ", ".join(

@@ -136,5 +136,7 @@ def test_a_claim_is_undecided_until_its_intervals_settle():
     assert st._verdict([1, -1]) is False
     assert st._verdict([1, 1], also=False) is None  # a mean the wrong way, not significant
     assert st._verdict([0, -1], also=False) is False
+    assert st._verdict([1, 1], against=[0, 1, 0]) is True  # steps need not all be significant
+    assert st._verdict([1, 1], against=[0, -1]) is False   # but none may go significantly wrong
     ci = {"mean": 0.5, "low": -0.1, "high": 1.1}
     assert st._significant(ci) == 0 and st._verdict([st._significant(ci)]) is None
