@@ -46,6 +46,8 @@ import stat
 import tempfile
 import threading
 import zlib
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -54,7 +56,7 @@ from mgc.errors import FormatError, InvalidArgumentError
 __all__ = ["read_document", "parse_document", "read_text", "read_bytes", "check_depth", "check_text",
            "write_text_atomic", "write_bytes_atomic", "check_output_path",
            "remove_temporary_files", "max_read_bytes", "pid_alive", "MAX_DEPTH", "JSON_MEMORY_FACTOR",
-           "GZIP_MAX_RATIO", "GZIP_MIN_ALLOWANCE"]
+           "GZIP_MAX_RATIO", "GZIP_MIN_ALLOWANCE", "silenced"]
 
 #: Deepest JSON nesting accepted (mgc's own documents nest at most 6 deep; ``meta`` is free-form).
 MAX_DEPTH = 100
@@ -479,3 +481,24 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+@contextmanager
+def silenced(fd: int) -> Iterator[None]:
+    """Point file descriptor ``fd`` (1 or 2) at /dev/null inside the block, for output that C
+    code or a child process writes straight to it (HiGHS's banner, the resource tracker's
+    warnings); Python's buffered stream on it is flushed first, and ``fd`` restored after."""
+    import sys
+
+    stream = {1: sys.stdout, 2: sys.stderr}.get(fd)
+    if stream is not None:
+        stream.flush()
+    saved = os.dup(fd)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, fd)
+        yield
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
+        os.close(devnull)

@@ -131,3 +131,14 @@ def test_stale_temporary_files_of_dead_writers_are_swept(tmp_path):
     names = {p.name for p in tmp_path.iterdir()}
     assert stale.name not in names
     assert {live.name, other_host.name, unrelated.name, "r.json"} <= names
+
+
+def test_silenced_sends_a_descriptor_to_devnull_and_restores_it(capfd):
+    import os
+
+    from mgc.files import silenced
+
+    with silenced(1):
+        os.write(1, b"banner from C code\n")
+    os.write(1, b"after\n")
+    assert capfd.readouterr().out == "after\n"

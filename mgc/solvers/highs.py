@@ -87,19 +87,10 @@ def load_highspy():
     except ImportError as exc:  # pragma: no cover - it is a dependency
         raise SolverError(f"highspy is not installed: {exc}") from None
     if not _BANNER_SILENCED:
-        import os
-        import sys
+        from mgc.files import silenced
 
-        sys.stdout.flush()
-        saved = os.dup(1)
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        try:
-            os.dup2(devnull, 1)
+        with silenced(1):
             highspy.Highs()
-        finally:
-            os.dup2(saved, 1)
-            os.close(saved)
-            os.close(devnull)
         _BANNER_SILENCED = True
     return highspy
 

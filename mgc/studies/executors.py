@@ -121,16 +121,10 @@ def _quiet_resource_tracker() -> None:
     tracker = resource_tracker._resource_tracker  # noqa: SLF001 - no public way to ask
     if getattr(tracker, "_fd", None) is not None:
         return
-    sys.stderr.flush()
-    saved = os.dup(2)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 2)
+    from mgc.files import silenced
+
+    with silenced(2):
         resource_tracker.ensure_running()
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-        os.close(devnull)
 
 
 class _LocalPool(ProcessPoolExecutor):
