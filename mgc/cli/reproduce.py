@@ -21,8 +21,9 @@ HELP = ("run every study (greedy vs the optimum, adversarial, Theorem 1, sensing
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true",
-                        help="small presets (91-112 s measured on 2 cores) instead of the "
-                             "full studies (the default; 19 min measured on 2 workers)")
+                        help="small presets (45-112 s measured on 2 cores) instead of the "
+                             "full studies (the default; 19 min measured on 2 workers; "
+                             "benchmarks/bench_reproduce.py)")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="output folder (created if missing; only files an earlier report "
                              "wrote are overwritten)")
