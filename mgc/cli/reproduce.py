@@ -22,7 +22,7 @@ HELP = ("run every study (greedy vs the optimum, adversarial, Theorem 1, sensing
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true",
                         help="small presets (45-112 s measured on 2 cores) instead of the "
-                             "full studies (the default; 19 min measured on 2 workers; "
+                             "full studies (the default; 17 min measured on 2 workers; "
                              "benchmarks/bench_reproduce.py)")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="output folder (created if missing; only files an earlier report "
