@@ -149,5 +149,5 @@ METHODS = (
            "the best of greedy, local search, non-oblivious search and lp-round (and local "
            "search from it), with the LP's certified bound: a proven ratio without an ILP",
            option_help={"lp_options": "HiGHS options for the LP (see lp-round)"},
-           version="2", prepare=combine(greedy_kernel, highs)),
+           version="3", prepare=combine(greedy_kernel, highs)),
 )

@@ -11,11 +11,9 @@
        p! relabellings of each solution and without dominated rows;
     2. :func:`_lp_bound` -- the LP relaxation (:mod:`mgc.solvers.lp`): a certified bound
        B(w), its duals w and the fractional s;
-    3. :func:`_support_incumbent` -- the MIP restricted to the LP's support (usually tiny),
-       for a strong incumbent;
-    4. incumbents while the gap is open: local search from the incumbent and, under a time
-       limit, the rest of ``best``'s (the non-oblivious search, lp-round from the LP's s and
-       local search from it), so a time-limited ``ilp`` is never below ``best``;
+    3. :func:`_support_incumbent` -- the MIP restricted to the LP's support (usually tiny,
+       HiGHS's primal heuristics off: :data:`SEEDED_MIP_OPTIONS`), for a strong incumbent;
+    4. :func:`_local_search_incumbent` -- local search from the incumbent;
     5. :func:`_lagrangian_fixing` -- candidate c of robot j is removed when
        ``B(w) - (max_x gain_j(x | w) - gain(c | w))`` is below the incumbent, since every
        assignment using c is then worth less; dominated candidates go too;
@@ -24,8 +22,12 @@
        :data:`FINAL_MIP_OPTIONS`), unless the incumbent already
        meets the bound; when what is left splits into independent components, one MIP per
        component, and none for a component its share of B(w) already closes
-       (:func:`_component_mips`);
-    7. :func:`_assemble` -- the :class:`~mgc.Result`.
+       (:func:`_component_mips`); under a time limit it gets
+       :data:`MIP_SHARE_UNDER_LIMIT` of the time left, and
+    7. :func:`_rest_of_best` -- if it stopped short, the rest of ``best``'s incumbents (the
+       non-oblivious search, lp-round from the LP's s and local search from it) in the time
+       it left, so a time-limited ``ilp`` is never below ``best``;
+    8. :func:`_assemble` -- the :class:`~mgc.Result`.
 
     Each step runs only while the gap is open. The formulation is chosen by structure
     (:func:`choose_formulation`: the one with fewer nonzeros). Every choice above was
@@ -112,13 +114,15 @@ FormulationKind = Literal["auto", "assignment", "threshold"]
 #: The formulation choices (``"auto"``: :func:`choose_formulation`).
 FORMULATIONS = ("auto", *KINDS)
 
-#: HiGHS options of a MIP seeded with the incumbent (unless ``heuristics=True``): its primal
-#: heuristics off, since the incumbent is already LP-round, local search and the support
-#: MIP's best; branch and bound still finds any better solution. The sub-MIP heuristics
-#: (RINS, RENS, root reduced cost) run even at effort 0, so they are switched off by name
-#: (on the final MIPs dumped from the families: 0.51-0.88x on overlap k50/k100, sparse and
-#: dense, 0.94-1.10x elsewhere). Measured per family in
-#: ``benchmarks/results/exact_families.md`` (the ``heuristics`` column).
+#: HiGHS options of a MIP seeded with the incumbent and of the support MIP (unless
+#: ``heuristics=True``): its primal heuristics off, since the incumbent is already local
+#: search's and the support MIP's best; branch and bound still finds any better solution.
+#: The sub-MIP heuristics (RINS, RENS, root reduced cost) run even at effort 0, so they are
+#: switched off by name (on the final MIPs dumped from the families: 0.51-0.88x on overlap
+#: k50/k100, sparse and dense, 0.94-1.10x elsewhere; on the support MIPs, which are solved
+#: to optimality either way: 0.42-0.64x on overlap k20-k50 and dense-paper, 0.41x on one
+#: sparse k20, 0.9-1.1x on the clustered, corridor and other sparse ones). Measured per
+#: family in ``benchmarks/results/exact_families.md`` (the ``heuristics`` column).
 SEEDED_MIP_OPTIONS: dict[str, Any] = {"mip_heuristic_effort": 0.0,
                                       "mip_heuristic_run_feasibility_jump": False,
                                       "mip_heuristic_run_rins": False,
@@ -188,6 +192,10 @@ class _MipAnswer:
 
 #: Below this many seconds left, a time-limited pipeline skips its remaining backend steps.
 MIN_STEP_SECONDS = 0.01
+
+#: The share of the time left that the final MIP gets under a time limit; the rest is for
+#: ``best``'s remaining incumbents should the MIP stop short (:func:`_rest_of_best`).
+MIP_SHARE_UNDER_LIMIT = 0.8
 
 #: Tolerances of the second MIP solve when the first one's dual bound contradicts a feasible
 #: assignment (see :func:`_final_mip`).
@@ -271,11 +279,13 @@ class _Run:
 
 def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
          start: np.ndarray | None, options: dict[str, Any] | None = None,
-         final: bool = False) -> _MipAnswer:
+         final: bool = False, support: bool = False) -> _MipAnswer:
     """One MIP solve of ``restriction.instance``; ``start`` and the answer in original indices.
 
     ``options`` (HiGHS options) are applied over the run's own; ``final`` (the final MIP or a
-    component's) puts :data:`FINAL_MIP_OPTIONS` under both.
+    component's) puts :data:`FINAL_MIP_OPTIONS` under both. A MIP seeded with ``start`` and
+    the ``support`` MIP run without HiGHS's primal heuristics (:data:`SEEDED_MIP_OPTIONS`)
+    unless the run keeps them.
     """
     t0 = time.perf_counter()
 
@@ -293,7 +303,7 @@ def _mip(run: _Run, restriction: Restriction, *, time_limit: float | None,
     merged = {**(run.options or {}), **(options or {})}
     if final:
         merged = {**FINAL_MIP_OPTIONS, **merged}  # the caller's options win
-    if start is not None and not run.heuristics:
+    if (start is not None or support) and not run.heuristics:
         merged = {**SEEDED_MIP_OPTIONS, **merged}  # the caller's options win
     kwargs: dict[str, Any] = {"integer": True, "time_limit": left(), "options": merged or None}
     if start is not None:
@@ -373,21 +383,23 @@ def _local_search_incumbent(run: _Run) -> None:
     run.phases["local_search_seconds"] = time.perf_counter() - t1
 
 
-def _non_oblivious_incumbent(run: _Run) -> None:
-    """The non-oblivious (Filmus-Ward) local search from greedy, polished on f (``best``'s)."""
+def _non_oblivious_incumbent(run: _Run, share: float = 0.1) -> None:
+    """The non-oblivious (Filmus-Ward) local search from greedy, polished on f (``best``'s),
+    with ``share`` of the time left."""
     assert run.seed is not None
     if not run.has_time():
         return
     t1 = time.perf_counter()
     found = non_oblivious_local_search(run.instance, start=run.seed, polish=True,
-                                       time_limit=_share(run, 0.1))
+                                       time_limit=_share(run, share))
     run.offer(np.asarray(found.assignment), "non-oblivious-local-search+polish")
     run.phases["non_oblivious_seconds"] = time.perf_counter() - t1
 
 
-def _lp_round_incumbent(run: _Run) -> None:
+def _lp_round_incumbent(run: _Run, share: float = 0.1) -> None:
     """``lp-round`` on the LP already solved (conditional expectations from its s), then
-    local search from it: the rest of ``best``'s incumbents, without a second LP."""
+    local search from it (``share`` of the time left): the rest of ``best``'s incumbents,
+    without a second LP."""
     assert run.lp is not None
     if not run.has_time():
         return
@@ -395,7 +407,7 @@ def _lp_round_incumbent(run: _Run) -> None:
     rounded, _ = derandomize(run.instance, np.asarray(run.lp.stats["s"], dtype=np.float64))
     run.offer(rounded, "lp-round")
     found = local_search(run.instance, start=[int(a) for a in rounded],
-                         time_limit=_share(run, 0.1))
+                         time_limit=_share(run, share))
     run.offer(np.asarray(found.assignment), "local-search from lp-round")
     run.phases["lp_round_seconds"] = time.perf_counter() - t1
 
@@ -424,7 +436,7 @@ def _support_incumbent(run: _Run) -> None:
     if not run.has_time(restriction.instance, 0.25):
         return
     t1 = time.perf_counter()
-    found = _mip(run, restriction, time_limit=run.remaining(0.25), start=None)
+    found = _mip(run, restriction, time_limit=run.remaining(0.25), start=None, support=True)
     run.phases["support_mip_seconds"] = time.perf_counter() - t1
     run.phases["support_candidates"] = int(support.sum())
     run.offer(found.assignment)
@@ -501,7 +513,7 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
         groups = find_components(work.instance)
         run.phases["mip_components"] = len(groups)
         if len(groups) > 1:
-            _component_mips(run, work, groups, start is not None)
+            _component_mips(run, work, groups, start is not None, share)
             return
     t1 = time.perf_counter()
     run.mip = _mip(run, work, time_limit=run.remaining(share), start=start, final=True)
@@ -545,7 +557,7 @@ def _final_mip(run: _Run, warm_start: bool, by_component: bool = False,
 
 
 def _component_mips(run: _Run, work: Restriction, groups: list[np.ndarray],
-                    warm_start: bool) -> None:
+                    warm_start: bool, share: float = 1.0) -> None:
     """One MIP per independent component of ``work.instance``, closed ones skipped.
 
     B(w) splits over components: with ``G_c = sum_{i in T_c} w_i + sum_{j in R_c} max_x
@@ -579,7 +591,7 @@ def _component_mips(run: _Run, work: Restriction, groups: list[np.ndarray],
         share_bound = own + float(best_gain[part.robots].sum())
         mine = current[part.robots]
         value = evaluate(part.instance, mine)
-        limit = _share(run, sizes[i] / unsolved)
+        limit = _share(run, share * sizes[i] / unsolved)
         unsolved -= sizes[i]
         if relative_gap(value, share_bound) <= OPTIMALITY_TOLERANCE:
             closed += 1
@@ -740,16 +752,32 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
             progress.step("heuristics")
         if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
             _local_search_incumbent(run)
-            if time_limit is not None:  # the rest of best's incumbents: never less than best
-                _non_oblivious_incumbent(run)
-                if lp_ok:
-                    _lp_round_incumbent(run)
         if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:
             _lagrangian_fixing(run, plan.dominance)
         progress.step("MIP")
-        _final_mip(run, plan.warm_start, plan.components)
+        limited = time_limit is not None and plan.incumbents
+        _final_mip(run, plan.warm_start, plan.components,
+                   share=MIP_SHARE_UNDER_LIMIT if limited else 1.0)
+        if limited:
+            _rest_of_best(run, lp_ok)
         progress.step()
     return _assemble(run, plan.method, plan.fixing)
+
+
+def _rest_of_best(run: _Run, lp_ok: bool) -> None:
+    """Under a time limit, when the MIPs stopped short: the rest of ``best``'s incumbents
+    (the non-oblivious search and, with the LP, lp-round and local search from it) in the
+    time the MIP left, so a time-limited ``ilp`` never returns less than ``best``.
+
+    They run after the MIP, not before: an incumbent from them rarely shortens the MIP
+    (seeded with greedy, local search and the support MIP's best), and where the MIP
+    proves the optimum they are wasted (``benchmarks/results/exact_families.md``).
+    """
+    if run.gap() <= OPTIMALITY_TOLERANCE:
+        return
+    _non_oblivious_incumbent(run, share=0.5)
+    if lp_ok:
+        _lp_round_incumbent(run, share=0.5)
 
 
 def _aggregated(run: _Run, agg: Aggregation, plan: _Plan, time_limit: float | None) -> Result:
@@ -764,7 +792,7 @@ def _aggregated(run: _Run, agg: Aggregation, plan: _Plan, time_limit: float | No
     run.aggregation = agg
     run.phases["aggregated_robots"] = run.instance.n_robots - len(agg.classes)
     limited = time_limit is not None and plan.incumbents
-    _final_mip(run, plan.warm_start, share=0.8 if limited else 1.0)
+    _final_mip(run, plan.warm_start, share=MIP_SHARE_UNDER_LIMIT if limited else 1.0)
     if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
         _local_search_incumbent(run)
         if time_limit is not None:
@@ -852,9 +880,9 @@ METHODS = (
                         "aggregate": "merge robots with equal candidate sets (MCLP model)",
                         "incumbents": "local search and lp-round incumbents before the MIP",
                         "support": "the MIP over the LP's support, for an incumbent",
-                        "heuristics": "keep HiGHS's primal heuristics in a MIP seeded with the "
-                                      "incumbent (default: off)"},
-           version="3", prepare=combine(greedy_kernel, highs)),
+                        "heuristics": "keep HiGHS's primal heuristics in the support MIP and "
+                                      "in a MIP seeded with the incumbent (default: off)"},
+           version="4", prepare=combine(greedy_kernel, highs)),
     Method("ilp-cvxpy", ilp_cvxpy, "exact", GUARANTEE,
            "the same model through cvxpy (HiGHS), without reductions: an independent "
            "cross-check", option_help=_OPTIONS, version="2",

@@ -2,8 +2,8 @@
 
 ``lp``
     The LP relaxation of the assignment formulation (:mod:`~mgc.solvers.formulation`) with
-    HiGHS (dual simplex or interior point, chosen from the instance's structure by
-    :func:`choose_lp_options`).
+    HiGHS (dual simplex, primal simplex or interior point, chosen from the instance's
+    structure and size by :func:`choose_lp_options`).
 ``lp-cvxpy``
     The same LP through cvxpy with Clarabel (interior point): a cross-check.
 
@@ -31,7 +31,8 @@ from mgc.solvers._prepare import cvxpy, highs
 from mgc.solvers.registry import Guarantee, Method, lp_factor
 
 __all__ = ["lp", "lp_cvxpy", "relaxation", "lp_certificate", "choose_lp_options", "setup_seconds",
-           "resolve_lp_options", "backend", "AUTO_SIMPLEX_FROM", "GUARANTEE"]
+           "resolve_lp_options", "backend", "lp_columns", "AUTO_SIMPLEX_FROM", "SMALL_LP_COLUMNS",
+           "DUAL_SIMPLEX", "PRIMAL_SIMPLEX", "INTERIOR_POINT", "GUARANTEE"]
 
 
 def backend(name: str):
@@ -72,25 +73,53 @@ def lp_certificate(instance: Instance, form: Formulation,
 #: Candidates per (shared target, robot) pair at or above which ``"auto"`` picks the simplex.
 AUTO_SIMPLEX_FROM = 2.0
 
+#: Columns of the LP (candidates plus shared entries) up to which ``"auto"`` uses the primal
+#: simplex without presolve where the structure statistic would pick interior point.
+SMALL_LP_COLUMNS = 2500
+
+#: The three LP algorithms ``"auto"`` chooses from.
+DUAL_SIMPLEX: dict[str, Any] = {}
+PRIMAL_SIMPLEX: dict[str, Any] = {"simplex_strategy": 4, "presolve": "off"}
+INTERIOR_POINT: dict[str, Any] = {"solver": "ipm"}
+
+
+def lp_columns(instance: Instance) -> int:
+    """The number of columns of the LP of ``instance`` (an s per candidate and a y per entry
+    of a shared target), without building it."""
+    targets, _, per_pair = instance.target_robot_pairs
+    shared = instance.shared_targets[targets]
+    return int(instance.n_candidates + per_pair[shared].sum())
+
 
 def choose_lp_options(instance: Instance) -> dict[str, Any]:
     """HiGHS options for the LP of ``instance`` under ``options="auto"`` (the default).
 
-    Neither LP algorithm wins everywhere (``benchmarks/bench_lp.py``, HiGHS 1.16): the dual
-    simplex is 4.5-12x faster on the library's geometric instances (dense k50: 0.18 s against
-    2.1 s), interior point 9x to over 39x faster on random and adversarial ones (random k200-m10-n2000:
-    1.5 s against more than 60 s; lp-gap-k5: 0.18 s against 4.2 s). The statistic that
-    separates them on every library instance is the mean number of a robot's candidates
-    that see the same shared target: >= 2.7 on every geometric instance (a robot's nearby
-    trajectories all see a nearby target), <= 1.65 on every random and adversarial one.
-    ``auto`` uses the simplex when it is at least :data:`AUTO_SIMPLEX_FROM`, interior point
+    No LP algorithm wins everywhere (``benchmarks/bench_lp.py``, HiGHS 1.16):
+
+    * the dual simplex is 4.5-12x faster than interior point on the library's geometric
+      instances (dense k50: 0.18 s against 2.1 s);
+    * interior point is 9x to over 39x faster than the dual simplex on large random and
+      adversarial ones (random k200-m10-n2000: 1.5 s against more than 60 s; lp-gap-k5:
+      0.18 s against 4.2 s), and 1.7x to 6x faster than the primal simplex there;
+    * on the small ones of those, interior point's fixed cost dominates and the primal
+      simplex without presolve is 2-5x faster (random k20-m5-n100: 8 ms against 24 ms).
+
+    The statistic that separates the first kind from the others on every library instance
+    is the mean number of a robot's candidates that see the same shared target: >= 2.7 on
+    every geometric instance (a robot's nearby trajectories all see a nearby target), <=
+    1.65 on every random and adversarial one. ``auto`` uses the dual simplex when it is at
+    least :data:`AUTO_SIMPLEX_FROM`; otherwise the primal simplex without presolve when the
+    LP has at most :data:`SMALL_LP_COLUMNS` columns (:func:`lp_columns`), interior point
     (``{"solver": "ipm"}``, with HiGHS's crossover, so the duals are basic and B(w) = LP)
-    otherwise; it picked the faster algorithm on every instance of the benchmark.
+    above. Where the size rule loses (the adversarial lp-gap-k4: 24 ms against 13 ms) is
+    in ``benchmarks/results/lp.md``, with every library and family instance it was checked on.
     """
     targets, _, per_pair = instance.target_robot_pairs
     shared = instance.shared_targets[targets]
     ratio = float(per_pair[shared].mean()) if shared.any() else float("inf")
-    return {} if ratio >= AUTO_SIMPLEX_FROM else {"solver": "ipm"}
+    if ratio >= AUTO_SIMPLEX_FROM:
+        return dict(DUAL_SIMPLEX)
+    return dict(PRIMAL_SIMPLEX if lp_columns(instance) <= SMALL_LP_COLUMNS else INTERIOR_POINT)
 
 
 def resolve_lp_options(instance: Instance, options: Any, *, field: str = "options") -> dict[str, Any]:
@@ -165,8 +194,9 @@ def lp(instance: Instance, *, time_limit: float | None = None,
        options: dict[str, Any] | str | None = "auto") -> Result:
     """LP relaxation with HiGHS: ``bound >= LP >= OPT``, certified by the duals (see module).
 
-    ``options``: ``"auto"`` (default) picks dual simplex or interior point from the
-    instance's structure (:func:`choose_lp_options`); a dict is passed to HiGHS as is.
+    ``options``: ``"auto"`` (default) picks the dual simplex, the primal simplex or interior
+    point from the instance's structure and size (:func:`choose_lp_options`); a dict is
+    passed to HiGHS as is.
     """
     return relaxation(instance, "highs", time_limit=time_limit,
                       options=resolve_lp_options(instance, options))
@@ -188,11 +218,12 @@ GUARANTEE = Guarantee(
 
 METHODS = (
     Method("lp", lp, "relaxation", GUARANTEE,
-           "the LP relaxation on HiGHS (dual simplex or interior point, chosen by structure); "
+           "the LP relaxation on HiGHS (dual simplex, primal simplex or interior point, chosen "
+           "by structure and size); "
            "bound certified by the LP duals",
            option_help={"options": "'auto' (choose the algorithm from the instance), a dict "
                                    "of HiGHS options, or None (HiGHS's defaults)"},
-           version="2", prepare=highs),
+           version="3", prepare=highs),
     Method("lp-cvxpy", lp_cvxpy, "relaxation", GUARANTEE,
            "the same LP through cvxpy with Clarabel, a cross-check",
            option_help={"options": "Clarabel settings passed through cvxpy"},

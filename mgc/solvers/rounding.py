@@ -302,7 +302,7 @@ def lp_round(instance: Instance, *, time_limit: float | None = None,
     with ``limit`` naming the LP's limit and greedy's bound.
 
     ``lp_options`` are HiGHS options for the LP: ``"auto"`` (default) chooses the dual
-    simplex or interior point from the instance's structure
+    simplex, the primal simplex or interior point from the instance's structure and size
     (:func:`mgc.solvers.lp.choose_lp_options`); ``{}`` is HiGHS's own default (dual
     simplex), ``{"solver": "ipm"}`` interior point.
 
@@ -376,5 +376,5 @@ METHODS = (
            "bound = the LP's certified B(w)",
            option_help={"lp_options": "HiGHS options for the LP: 'auto' (by structure) or a "
                                       "dict"},
-           version="2", prepare=combine(highs, greedy_kernel)),
+           version="3", prepare=combine(highs, greedy_kernel)),
 )

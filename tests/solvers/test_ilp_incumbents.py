@@ -11,7 +11,7 @@ import mgc.solvers.ilp as ilp_module
 from mgc.solvers.highs import BackendAnswer
 
 
-def _nothing(run, restriction, *, time_limit, start, options=None, final=False):
+def _nothing(run, restriction, *, time_limit, start, **options):
     form = ilp_module.build(restriction.instance, "assignment")
     ans = BackendAnswer(raw_status="kTimeLimit", limit="time", finished=False, values=None,
                         row_duals=None, objective=None, dual_bound=None, build_seconds=0.0,

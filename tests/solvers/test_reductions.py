@@ -217,8 +217,8 @@ def test_a_limited_component_makes_the_whole_feasible_with_its_limit(monkeypatch
     inst = _blocks()
     real = ilp_module._mip
 
-    def stopped(run, restriction, *, time_limit, start, final=False):
-        found = real(run, restriction, time_limit=time_limit, start=start, final=final)
+    def stopped(run, restriction, *, time_limit, start, **options):
+        found = real(run, restriction, time_limit=time_limit, start=start, **options)
         found.answer.limit, found.answer.finished = "time", False
         found.answer.raw_status = "kTimeLimit"
         found.answer.dual_bound = found.answer.objective + 1.0

@@ -194,12 +194,19 @@ def test_bad_probability_vector():
 
 def test_auto_lp_choice():
     from mgc.generators import generate
-    from mgc.solvers.lp import choose_lp_options
+    from mgc.solvers.lp import (INTERIOR_POINT, PRIMAL_SIMPLEX, SMALL_LP_COLUMNS,
+                                choose_lp_options, lp_columns)
+    from mgc.solvers.formulation import build
 
     geo = generate("geometric", k=8, m=9, n=50, seed=1)
-    assert choose_lp_options(geo) == {}  # simplex on geometric structure
-    assert choose_lp_options(lp_gap_instance(3)) == {"solver": "ipm"}
-    r = mgc.solve(lp_gap_instance(3), method="lp-round")
-    assert r.stats["lp_options"] == {"solver": "ipm"}
+    assert choose_lp_options(geo) == {}  # dual simplex on geometric structure
+    small = lp_gap_instance(3)
+    assert lp_columns(small) == build(small, "assignment").n_vars <= SMALL_LP_COLUMNS
+    assert choose_lp_options(small) == PRIMAL_SIMPLEX  # small, unstructured
+    large = generate("random", k=60, m=10, n=600, density=0.01, seed=1)
+    assert lp_columns(large) == build(large, "assignment").n_vars > SMALL_LP_COLUMNS
+    assert choose_lp_options(large) == INTERIOR_POINT
+    r = mgc.solve(small, method="lp-round")
+    assert r.stats["lp_options"] == PRIMAL_SIMPLEX
     with pytest.raises(mgc.InvalidArgumentError, match="lp_options"):
         mgc.solve(geo, method="lp-round", lp_options="fast")
