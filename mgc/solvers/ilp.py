@@ -13,7 +13,10 @@
        B(w), its duals w and the fractional s;
     3. :func:`_support_incumbent` -- the MIP restricted to the LP's support (usually tiny,
        HiGHS's primal heuristics off: :data:`SEEDED_MIP_OPTIONS`), for a strong incumbent;
-    4. :func:`_local_search_incumbent` -- local search from the incumbent;
+    4. :func:`_local_search_incumbent` -- local search from the incumbent and, when the LP
+       has at least :data:`LP_ROUND_FROM_COLUMNS` columns, :func:`_lp_round_incumbent`
+       (lp-round from the LP's s, then local search from it): where MIPs are expensive a
+       stronger incumbent fixes more candidates;
     5. :func:`_lagrangian_fixing` -- candidate c of robot j is removed when
        ``B(w) - (max_x gain_j(x | w) - gain(c | w))`` is below the incumbent, since every
        assignment using c is then worth less; dominated candidates go too;
@@ -192,6 +195,14 @@ class _MipAnswer:
 
 #: Below this many seconds left, a time-limited pipeline skips its remaining backend steps.
 MIN_STEP_SECONDS = 0.01
+
+#: LP columns from which lp-round (and local search from it) runs before the final MIP,
+#: for an incumbent that fixes more candidates (None: only after it, under a time limit).
+#: Its cost is a derandomisation, linear in the instance; below this size it costs as much
+#: as it saves. Measured on six families against never and always (before the MIP): on
+#: dense-paper 0.74x the time of never (dense k50: 1.80 s -> 0.79 s, 240 candidates kept
+#: instead of 267), within noise on the other five; always costs 1.11x on sparse.
+LP_ROUND_FROM_COLUMNS: int | None = 5000
 
 #: The share of the time left that the final MIP gets under a time limit; the rest is for
 #: ``best``'s remaining incumbents should the MIP stop short (:func:`_rest_of_best`).
@@ -752,6 +763,10 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
             progress.step("heuristics")
         if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
             _local_search_incumbent(run)
+            if lp_ok and LP_ROUND_FROM_COLUMNS is not None \
+                    and run.lp.stats["variables"] >= LP_ROUND_FROM_COLUMNS \
+                    and run.gap() > OPTIMALITY_TOLERANCE:
+                _lp_round_incumbent(run)
         if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:
             _lagrangian_fixing(run, plan.dominance)
         progress.step("MIP")
@@ -771,12 +786,13 @@ def _rest_of_best(run: _Run, lp_ok: bool) -> None:
 
     They run after the MIP, not before: an incumbent from them rarely shortens the MIP
     (seeded with greedy, local search and the support MIP's best), and where the MIP
-    proves the optimum they are wasted (``benchmarks/results/exact_families.md``).
+    proves the optimum they are wasted (``benchmarks/results/exact_families.md``); lp-round
+    runs here only if it did not run before the MIP (:data:`LP_ROUND_FROM_COLUMNS`).
     """
     if run.gap() <= OPTIMALITY_TOLERANCE:
         return
     _non_oblivious_incumbent(run, share=0.5)
-    if lp_ok:
+    if lp_ok and "lp-round" not in run.incumbents:
         _lp_round_incumbent(run, share=0.5)
 
 

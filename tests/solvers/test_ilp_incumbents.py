@@ -30,3 +30,30 @@ def test_time_limited_ilp_is_never_below_best(monkeypatch, path):
     assert r.bound >= r.objective
     if r.status is not mgc.Status.OPTIMAL:
         assert r.status is mgc.Status.FEASIBLE and r.limit == "time"
+        assert "non_oblivious_seconds" in r.stats  # the rest of best's incumbents ran
+
+
+def test_a_proven_optimum_runs_none_of_the_rest_of_best():
+    """best's remaining incumbents run only when the MIP stops short of the optimum."""
+    inst = mgc.load("instances/random/k20-m5-n100.json")
+    r = mgc.solve(inst, method="ilp", time_limit=60.0)
+    assert r.status is mgc.Status.OPTIMAL
+    assert "non_oblivious_seconds" not in r.stats and "lp_round_seconds" not in r.stats
+
+
+def test_the_final_mip_leaves_time_for_the_rest_of_best(monkeypatch):
+    """Under a limit the final MIP gets MIP_SHARE_UNDER_LIMIT of the time left."""
+    seen = []
+    real = ilp_module._mip
+
+    def spy(run, restriction, *, time_limit, start, **options):
+        if options.get("final"):
+            seen.append((time_limit, run.time_limit - (ilp_module.time.perf_counter() - run.t0)))
+        return real(run, restriction, time_limit=time_limit, start=start, **options)
+
+    monkeypatch.setattr(ilp_module, "_mip", spy)
+    inst = mgc.load("instances/random/k20-m5-n100.json")
+    mgc.solve(inst, method="ilp", time_limit=30.0)
+    assert seen
+    given, left = seen[0]
+    assert given <= ilp_module.MIP_SHARE_UNDER_LIMIT * left + 1e-3
