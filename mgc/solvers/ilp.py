@@ -841,14 +841,15 @@ def ilp(instance: Instance, *, time_limit: float | None = None,
     and bounds; ``aggregate`` merges interchangeable robots (equal candidate sets) into one
     binary per distinct candidate (the MCLP model), removing their symmetry.
 
-    Then per component (``fixing=True``, the default; see the module docstring): greedy
-    (and, with ``incumbents``, local search from it); the LP relaxation, whose duals w
-    certify ``OPT <= B(w)`` (``incumbents``: lp-round of its solution and local search
-    from that -- the incumbents of ``best``); the MIP restricted to the LP's support, for a
-    strong incumbent I; Lagrangian fixing -- candidate c of robot j is removed when
-    ``B(w) - (max_x gain_j(x | w) - gain(c | w)) < I``; finally the MIP over what is left,
-    seeded with I. The bound reported is ``min(greedy's, B(w), max(MIP bound, best bound of
-    a removed candidate))`` per component, summed. ``fixing=False`` gives HiGHS the whole
+    Then per component (``fixing=True``, the default; see the module docstring): greedy;
+    the LP relaxation, whose duals w certify ``OPT <= B(w)``; the MIP restricted to the
+    LP's support, for a strong incumbent I (with ``incumbents``, local search from it, and
+    on large LPs lp-round and local search from that); Lagrangian fixing -- candidate c of
+    robot j is removed when ``B(w) - (max_x gain_j(x | w) - gain(c | w)) < I``; finally the
+    MIP over what is left, seeded with I. Under a time limit, if that MIP stops short, the
+    rest of ``best``'s incumbents run in the time it left, so the result is never below
+    ``best``'s. The bound reported is ``min(greedy's, B(w), max(MIP bound, best bound of a
+    removed candidate))`` per component, summed. ``fixing=False`` gives HiGHS the whole
     model at once. Aggregated components skip the LP steps (their model is small).
 
     Guarantee: ``objective <= OPT <= bound``; ``status == "optimal"`` iff the relative gap is

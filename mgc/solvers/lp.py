@@ -102,7 +102,7 @@ def choose_lp_options(instance: Instance) -> dict[str, Any]:
       adversarial ones (random k200-m10-n2000: 1.5 s against more than 60 s; lp-gap-k5:
       0.18 s against 4.2 s), and 1.7x to 6x faster than the primal simplex there;
     * on the small ones of those, interior point's fixed cost dominates and the primal
-      simplex without presolve is 2-5x faster (random k20-m5-n100: 8 ms against 24 ms).
+      simplex without presolve is faster (random k20-m5-n100: 7.8 ms against 19 ms).
 
     The statistic that separates the first kind from the others on every library instance
     is the mean number of a robot's candidates that see the same shared target: >= 2.7 on
@@ -111,8 +111,11 @@ def choose_lp_options(instance: Instance) -> dict[str, Any]:
     least :data:`AUTO_SIMPLEX_FROM`; otherwise the primal simplex without presolve when the
     LP has at most :data:`SMALL_LP_COLUMNS` columns (:func:`lp_columns`), interior point
     (``{"solver": "ipm"}``, with HiGHS's crossover, so the duals are basic and B(w) = LP)
-    above. Where the size rule loses (the adversarial lp-gap-k4: 24 ms against 13 ms) is
-    in ``benchmarks/results/lp.md``, with every library and family instance it was checked on.
+    above. ``benchmarks/results/lp.md`` has every library and family instance it was
+    checked on: where the size rule applies, auto's time over the fastest algorithm's is
+    1.02 on the random library instances (3.09 with interior point) and 1.00 on the sparse
+    family (2.81), but 1.36 on the small adversarial ones (1.12 with interior point; the
+    only loss above a millisecond is lp-gap-k4, 30 ms against 10 ms).
     """
     targets, _, per_pair = instance.target_robot_pairs
     shared = instance.shared_targets[targets]
