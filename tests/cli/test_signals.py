@@ -27,9 +27,17 @@ def hard(tmp_path_factory):
     return str(path)
 
 
+def _default_sigint() -> None:
+    """Give the child Ctrl-C's default disposition: a suite started as a background job
+    (``nohup .ci/run &``) has SIGINT ignored, every child inherits that, and Python then
+    installs no KeyboardInterrupt handler -- as it should for a background job."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(args, **kw):
     return subprocess.Popen([sys.executable, "-m", "mgc", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, text=True, **kw)
+                            stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, text=True,
+                            preexec_fn=_default_sigint, **kw)
 
 
 def _stop(proc, sig, after):
