@@ -121,11 +121,11 @@ FORMULATIONS = ("auto", *KINDS)
 #: ``heuristics=True``): its primal heuristics off, since the incumbent is already local
 #: search's and the support MIP's best; branch and bound still finds any better solution.
 #: The sub-MIP heuristics (RINS, RENS, root reduced cost) run even at effort 0, so they are
-#: switched off by name (on the final MIPs dumped from the families: 0.51-0.88x on overlap
-#: k50/k100, sparse and dense, 0.94-1.10x elsewhere; on the support MIPs, which are solved
-#: to optimality either way: 0.42-0.64x on overlap k20-k50 and dense-paper, 0.41x on one
-#: sparse k20, 0.9-1.1x on the clustered, corridor and other sparse ones). Measured per
-#: family in ``benchmarks/results/exact_families.md`` (the ``heuristics`` column).
+#: switched off by name. The support MIP is solved to optimality either way, so its
+#: incumbent does not change. Measured per family in
+#: ``benchmarks/results/exact_families.md`` (the ``heuristics`` column: both MIPs with the
+#: heuristics back on take 1.05-1.34x the time on five families, 0.89-0.90x on library and
+#: corridor, where most instances need no MIP at all).
 SEEDED_MIP_OPTIONS: dict[str, Any] = {"mip_heuristic_effort": 0.0,
                                       "mip_heuristic_run_feasibility_jump": False,
                                       "mip_heuristic_run_rins": False,
@@ -197,12 +197,12 @@ class _MipAnswer:
 MIN_STEP_SECONDS = 0.01
 
 #: LP columns from which lp-round (and local search from it) runs before the final MIP,
-#: for an incumbent that fixes more candidates (None: only after it, under a time limit).
-#: Its cost is a derandomisation, linear in the instance; below this size it costs as much
-#: as it saves. Measured on six families against never and always (before the MIP): on
-#: dense-paper 0.74x the time of never (dense k50: 1.80 s -> 0.79 s, 240 candidates kept
-#: instead of 267), within noise on the other five; always costs 1.11x on sparse.
-LP_ROUND_FROM_COLUMNS: int | None = 5000
+#: for an incumbent that fixes more candidates (below it, lp-round runs only after a
+#: time-limited MIP that stops short: :func:`_rest_of_best`).
+#: Its cost is a derandomisation, linear in the instance, which on small instances costs
+#: as much as the MIP it could shorten; on large LPs its incumbent can fix many more
+#: candidates (dense-paper k50: 240 kept instead of 267).
+LP_ROUND_FROM_COLUMNS = 5000
 
 #: The share of the time left that the final MIP gets under a time limit; the rest is for
 #: ``best``'s remaining incumbents should the MIP stop short (:func:`_rest_of_best`).
@@ -763,8 +763,7 @@ def _core(instance: Instance, plan: _Plan, time_limit: float | None) -> Result:
             progress.step("heuristics")
         if plan.incumbents and run.gap() > OPTIMALITY_TOLERANCE:
             _local_search_incumbent(run)
-            if lp_ok and LP_ROUND_FROM_COLUMNS is not None \
-                    and run.lp.stats["variables"] >= LP_ROUND_FROM_COLUMNS \
+            if lp_ok and run.lp.stats["variables"] >= LP_ROUND_FROM_COLUMNS \
                     and run.gap() > OPTIMALITY_TOLERANCE:
                 _lp_round_incumbent(run)
         if lp_ok and run.gap() > OPTIMALITY_TOLERANCE:

@@ -83,12 +83,16 @@ PRIMAL_SIMPLEX: dict[str, Any] = {"simplex_strategy": 4, "presolve": "off"}
 INTERIOR_POINT: dict[str, Any] = {"solver": "ipm"}
 
 
+def _shared_pair_counts(instance: Instance) -> np.ndarray:
+    """For each (shared target, robot) pair, how many of the robot's candidates see it."""
+    targets, _, per_pair = instance.target_robot_pairs
+    return per_pair[instance.shared_targets[targets]]
+
+
 def lp_columns(instance: Instance) -> int:
     """The number of columns of the LP of ``instance`` (an s per candidate and a y per entry
     of a shared target), without building it."""
-    targets, _, per_pair = instance.target_robot_pairs
-    shared = instance.shared_targets[targets]
-    return int(instance.n_candidates + per_pair[shared].sum())
+    return int(instance.n_candidates + _shared_pair_counts(instance).sum())
 
 
 def choose_lp_options(instance: Instance) -> dict[str, Any]:
@@ -96,11 +100,13 @@ def choose_lp_options(instance: Instance) -> dict[str, Any]:
 
     No LP algorithm wins everywhere (``benchmarks/bench_lp.py``, HiGHS 1.16):
 
-    * the dual simplex is 4.5-12x faster than interior point on the library's geometric
-      instances (dense k50: 0.18 s against 2.1 s);
-    * interior point is 9x to over 39x faster than the dual simplex on large random and
-      adversarial ones (random k200-m10-n2000: 1.5 s against more than 60 s; lp-gap-k5:
-      0.18 s against 4.2 s), and 1.7x to 6x faster than the primal simplex there;
+    * the dual simplex is faster than interior point on every geometric library instance,
+      up to 13x (dense k50: 0.18 s against 2.3 s);
+    * interior point is faster than the dual simplex on the large random and adversarial
+      ones: 3.8x to 19x where both finished (random k100-m10-n1000: 0.37 s against 3.4 s;
+      lp-gap-k5: 0.24 s against 4.6 s), and on random k200-m10-n2000 (1.7 s) and lp-gap-k6
+      the dual simplex did not finish within the benchmark's 30 s cap; it is 1.45x to 25x
+      faster than the primal simplex there (lp-gap-k5: 0.24 s against 6.2 s);
     * on the small ones of those, interior point's fixed cost dominates and the primal
       simplex without presolve is faster (random k20-m5-n100: 7.8 ms against 19 ms).
 
@@ -117,12 +123,11 @@ def choose_lp_options(instance: Instance) -> dict[str, Any]:
     family (2.81), but 1.36 on the small adversarial ones (1.12 with interior point; the
     only loss above a millisecond is lp-gap-k4, 30 ms against 10 ms).
     """
-    targets, _, per_pair = instance.target_robot_pairs
-    shared = instance.shared_targets[targets]
-    ratio = float(per_pair[shared].mean()) if shared.any() else float("inf")
-    if ratio >= AUTO_SIMPLEX_FROM:
+    counts = _shared_pair_counts(instance)
+    if counts.size == 0 or float(counts.mean()) >= AUTO_SIMPLEX_FROM:
         return dict(DUAL_SIMPLEX)
-    return dict(PRIMAL_SIMPLEX if lp_columns(instance) <= SMALL_LP_COLUMNS else INTERIOR_POINT)
+    small = instance.n_candidates + int(counts.sum()) <= SMALL_LP_COLUMNS  # lp_columns
+    return dict(PRIMAL_SIMPLEX if small else INTERIOR_POINT)
 
 
 def resolve_lp_options(instance: Instance, options: Any, *, field: str = "options") -> dict[str, Any]:
