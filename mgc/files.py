@@ -64,14 +64,34 @@ from typing import Any, BinaryIO
 
 import numpy as np
 
+from mgc.budget import memory_budget_bytes
 from mgc.errors import FormatError, InvalidArgumentError
 from mgc.validation import format_bytes
 
-__all__ = ["read_document", "parse_document", "read_text", "read_bytes", "check_depth", "check_text",
-           "read_config", "load_npy", "MAX_CONFIG_BYTES", "NPY_BYTES_PER_ITEM",
-           "write_text_atomic", "write_bytes_atomic", "open_atomic", "check_output_path",
-           "remove_temporary_files", "max_read_bytes", "pid_alive", "MAX_DEPTH", "JSON_MEMORY_FACTOR",
-           "GZIP_MAX_RATIO", "GZIP_MIN_ALLOWANCE", "silenced"]
+__all__ = [
+    "GZIP_MAX_RATIO",
+    "GZIP_MIN_ALLOWANCE",
+    "JSON_MEMORY_FACTOR",
+    "MAX_CONFIG_BYTES",
+    "MAX_DEPTH",
+    "NPY_BYTES_PER_ITEM",
+    "check_depth",
+    "check_output_path",
+    "check_text",
+    "load_npy",
+    "max_read_bytes",
+    "open_atomic",
+    "parse_document",
+    "pid_alive",
+    "read_bytes",
+    "read_config",
+    "read_document",
+    "read_text",
+    "remove_temporary_files",
+    "silenced",
+    "write_bytes_atomic",
+    "write_text_atomic",
+]
 
 #: Deepest JSON nesting accepted (mgc's own documents nest at most 6 deep; ``meta`` is free-form).
 MAX_DEPTH = 100
@@ -111,9 +131,7 @@ def _path_error(path: str, exc: OSError, action: str) -> InvalidArgumentError:
 
 def max_read_bytes() -> int:
     """The largest text (decompressed) :func:`read_text` reads by default: the memory budget
-    (:func:`mgc.instance.memory_budget_bytes`) over :data:`JSON_MEMORY_FACTOR`."""
-    from mgc.instance import memory_budget_bytes
-
+    (:func:`mgc.budget.memory_budget_bytes`) over :data:`JSON_MEMORY_FACTOR`."""
     return max(1, memory_budget_bytes() // JSON_MEMORY_FACTOR)
 
 
@@ -288,7 +306,7 @@ def parse_document(text: str, expected_format: str, *, source: str | None = None
 
 
 def check_text(field: str, value: str, *, source: str | None = None,
-               error: type[InvalidArgumentError] | type[FormatError] = FormatError) -> str:
+               error: type[InvalidArgumentError | FormatError] = FormatError) -> str:
     """Return ``value`` if it is text a UTF-8 file can hold; else an ``error`` (default
     :class:`FormatError`) naming ``field``: a lone surrogate, from ``"\\ud800"`` in JSON or
     from bytes that are not UTF-8 in a command-line argument."""
@@ -392,10 +410,8 @@ def load_npy(data: bytes, *, source: str, field: str = "") -> np.ndarray:
     allocation: no Python objects (never unpickled), the header's shape and dtype must not
     declare more data than the bytes hold (a 1,000 x ``S1000000000`` header over a few bytes
     is refused, not allocated), and the array, converted to float64, must fit in the memory
-    budget (:func:`mgc.instance.memory_budget_bytes`). Errors are :class:`FormatError`
+    budget (:func:`mgc.budget.memory_budget_bytes`). Errors are :class:`FormatError`
     naming ``source`` (and ``field``, the member)."""
-    from mgc.instance import memory_budget_bytes
-
     fh = io.BytesIO(data)
     try:
         version = np.lib.format.read_magic(fh)

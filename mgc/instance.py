@@ -37,11 +37,23 @@ from typing import Any
 import numpy as np
 
 from mgc._csr import concat_ranges, row_of_entries
+from mgc.budget import MAX_BUDGET_BYTES, memory_budget_bytes
 from mgc.errors import InvalidArgumentError, InvalidInstanceError
 
-__all__ = ["Instance", "MAX_TARGETS", "MAX_TOTAL_QUALITY", "max_total_quality",
-           "memory_budget_bytes", "check_fits", "BYTES_PER_QUALITY", "BYTES_PER_CANDIDATE",
-           "BYTES_PER_TARGET", "FILE_AMPLIFICATION", "FILE_ALLOWANCE", "MAX_BUDGET_BYTES"]
+__all__ = [
+    "BYTES_PER_CANDIDATE",
+    "BYTES_PER_QUALITY",
+    "BYTES_PER_TARGET",
+    "FILE_ALLOWANCE",
+    "FILE_AMPLIFICATION",
+    "MAX_BUDGET_BYTES",
+    "MAX_TARGETS",
+    "MAX_TOTAL_QUALITY",
+    "Instance",
+    "check_fits",
+    "max_total_quality",
+    "memory_budget_bytes",
+]
 
 #: Largest number of targets (target indices are stored as int32).
 MAX_TARGETS = 2**31 - 1
@@ -63,70 +75,6 @@ BYTES_PER_TARGET = 32
 FILE_AMPLIFICATION = 64
 #: ... or this many bytes, whichever is larger (unless ``MGC_MAX_BYTES`` is set).
 FILE_ALLOWANCE = 256 * 2**20
-
-
-def _available_bytes() -> int | None:
-    try:
-        with open("/proc/meminfo", "rb") as fh:
-            for line in fh:
-                if line.startswith(b"MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    return None
-
-
-#: The largest ``MGC_MAX_BYTES`` accepted (1 EiB): every size mgc computes from the budget
-#: (read limits, array lengths) then fits in a C ``ssize_t``.
-MAX_BUDGET_BYTES = 2**60
-
-
-def _max_bytes_setting(text: str) -> int:
-    """The value of ``MGC_MAX_BYTES``: an integer (``1e9`` accepted) from 1 to
-    :data:`MAX_BUDGET_BYTES`; anything else is one clear error."""
-    reason = f"must be a number of bytes from 1 to {MAX_BUDGET_BYTES} (2^60)"
-    try:
-        value = int(text)
-    except ValueError:
-        try:
-            number = float(text)
-        except ValueError:
-            raise InvalidArgumentError("MGC_MAX_BYTES", text, reason) from None
-        if not (math.isfinite(number) and number.is_integer()):
-            raise InvalidArgumentError("MGC_MAX_BYTES", text, reason) from None
-        value = int(number)
-    if not 1 <= value <= MAX_BUDGET_BYTES:
-        raise InvalidArgumentError("MGC_MAX_BYTES", text, reason)
-    return value
-
-
-def _resident_bytes() -> int:
-    """The memory this process holds now (Linux ``/proc/self/statm``; 0 elsewhere)."""
-    try:
-        with open("/proc/self/statm", "rb") as fh:
-            return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
-    except (OSError, ValueError, IndexError, AttributeError):
-        return 0
-
-
-def memory_budget_bytes() -> int:
-    """Bytes an instance may occupy: ``MGC_MAX_BYTES`` if set, else 3/4 of physical memory or
-    the memory available to this process (Linux ``MemAvailable`` plus what the process
-    holds already, so that a check after building part of the work does not count that part
-    against itself), whichever is smaller.
-
-    Used to refuse, with a clear error, sizes that could not fit in memory instead of letting
-    numpy fail (or the machine swap) half-way through building them.
-    """
-    env = os.environ.get("MGC_MAX_BYTES")
-    if env:
-        return _max_bytes_setting(env)
-    try:
-        budget = int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") * 3 // 4)
-    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
-        budget = 16 * 2**30
-    available = _available_bytes()
-    return min(budget, available + _resident_bytes()) if available else budget
 
 
 def check_fits(n_targets: int, n_candidates: int, nnz: int, *, extra_bytes: int = 0,
@@ -281,8 +229,17 @@ class Instance:
     """
 
     __slots__ = (
-        "_indptr", "_indices", "_data", "_offsets", "_n_targets", "_robot_names",
-        "_trajectory_names", "_target_names", "_name", "_meta_json", "__dict__",
+        "__dict__",
+        "_data",
+        "_indices",
+        "_indptr",
+        "_meta_json",
+        "_n_targets",
+        "_name",
+        "_offsets",
+        "_robot_names",
+        "_target_names",
+        "_trajectory_names",
     )
 
     def __init__(
@@ -332,7 +289,7 @@ class Instance:
         target_names: Sequence[str] | None = None,
         name: str = "",
         meta: Mapping[str, Any] | None = None,
-    ) -> "Instance":
+    ) -> Instance:
         """Build from CSR arrays: row c (candidate c) holds ``indices[indptr[c]:indptr[c+1]]``.
 
         ``offsets`` has one more entry than there are robots; robot j owns candidates
@@ -439,7 +396,7 @@ class Instance:
         target_names: Sequence[str] | None = None,
         name: str = "",
         meta: Mapping[str, Any] | None = None,
-    ) -> "Instance":
+    ) -> Instance:
         """Build from dense qualities: a ``(k, m, n)`` array, or one ``(m_j, n)`` array per robot.
 
         Zero entries mean "not covered" and are not stored.
@@ -447,9 +404,7 @@ class Instance:
         >>> Instance.from_dense([[[1.0, 0.0]], [[0.5, 2.0], [0.0, 0.0]]]).n_candidates
         3
         """
-        if isinstance(qualities, np.ndarray) and qualities.ndim == 3:
-            blocks = list(qualities)
-        elif isinstance(qualities, (Sequence, np.ndarray)) and not isinstance(qualities, str):
+        if isinstance(qualities, np.ndarray) and qualities.ndim == 3 or isinstance(qualities, (Sequence, np.ndarray)) and not isinstance(qualities, str):
             blocks = list(qualities)
         else:
             raise InvalidInstanceError(
@@ -509,7 +464,7 @@ class Instance:
         target_names: Sequence[str] | None = None,
         name: str = "",
         meta: Mapping[str, Any] | None = None,
-    ) -> "Instance":
+    ) -> Instance:
         """Build from one ``{target_index: quality}`` map per trajectory, grouped by robot.
 
         >>> Instance.from_covers([[{0: 1.0, 2: 0.5}]], n_targets=3).qualities.nnz
@@ -804,7 +759,7 @@ class Instance:
         """The candidate (row) index chosen for each robot by ``assignment``."""
         return self._offsets[:-1] + self.check_assignment(assignment)
 
-    def restrict(self, keep: Any) -> tuple["Instance", list[np.ndarray]]:
+    def restrict(self, keep: Any) -> tuple[Instance, list[np.ndarray]]:
         """The instance with only the candidates where ``keep`` (a boolean per candidate) is True.
 
         Every robot must keep at least one trajectory. Returns ``(sub, kept)`` where

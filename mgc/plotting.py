@@ -41,13 +41,32 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from mgc.budget import memory_budget_bytes
 from mgc.errors import InvalidArgumentError
 from mgc.validation import check_positive
 
-__all__ = ["FORMATS", "DEFAULT_DPI", "MIN_DPI", "MAX_DPI", "MAX_PIXELS_PER_SIDE", "check_dpi",
-           "WIDTHS", "PALETTE", "MARKERS", "RC", "check_path",
-           "figure_format", "figure", "save", "save_all", "legend", "axis_labels", "color",
-           "marker", "house_style"]
+__all__ = [
+    "DEFAULT_DPI",
+    "FORMATS",
+    "MARKERS",
+    "MAX_DPI",
+    "MAX_PIXELS_PER_SIDE",
+    "MIN_DPI",
+    "PALETTE",
+    "RC",
+    "WIDTHS",
+    "axis_labels",
+    "check_dpi",
+    "check_path",
+    "color",
+    "figure",
+    "figure_format",
+    "house_style",
+    "legend",
+    "marker",
+    "save",
+    "save_all",
+]
 
 #: File extension -> matplotlib format name.
 FORMATS: dict[str, str] = {".png": "png", ".pdf": "pdf", ".svg": "svg", ".eps": "eps",
@@ -225,7 +244,6 @@ def save(fig: Any, path: str | os.PathLike[str], *, dpi: float | None = None) ->
     if dpi is not None:
         check_dpi(dpi)
     if fmt == "png":  # the pixels of this figure, before any is drawn
-        from mgc.instance import memory_budget_bytes
         from mgc.validation import check_budget
 
         width, height = (float(v) * (dpi or DEFAULT_DPI) for v in fig.get_size_inches())

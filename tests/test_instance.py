@@ -243,7 +243,7 @@ def test_an_assignment_of_any_size_is_one_error(assignment, match):
                                        ("1.5", False)])
 def test_the_memory_budget_setting_is_checked(monkeypatch, value, ok):
     """Issue 20: MGC_MAX_BYTES of 10^29 crashed everything."""
-    from mgc.instance import MAX_BUDGET_BYTES, memory_budget_bytes
+    from mgc.budget import MAX_BUDGET_BYTES, memory_budget_bytes
 
     monkeypatch.setenv("MGC_MAX_BYTES", value)
     if ok:
@@ -254,7 +254,7 @@ def test_the_memory_budget_setting_is_checked(monkeypatch, value, ok):
 
 
 def test_the_memory_budget_counts_what_the_process_holds(monkeypatch):
-    from mgc import instance as module
+    from mgc import budget as module
 
     monkeypatch.delenv("MGC_MAX_BYTES", raising=False)
     monkeypatch.setattr(module, "_available_bytes", lambda: 2**30)

@@ -54,12 +54,25 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from mgc.budget import memory_budget_bytes
 from mgc.errors import FormatError, InvalidArgumentError
 from mgc.library import find_library
 
-__all__ = ["compare", "CompareReport", "load_solutions", "Solutions", "DEFAULT_STORE",
-           "CONSISTENCY_RTOL", "INSTANCE_SUFFIXES", "instance_files", "summarise", "plot",
-           "MAX_FILES", "SKIPPED_FOLDERS", "LOADED_BYTES_PER_FILE_BYTE"]
+__all__ = [
+    "CONSISTENCY_RTOL",
+    "DEFAULT_STORE",
+    "INSTANCE_SUFFIXES",
+    "LOADED_BYTES_PER_FILE_BYTE",
+    "MAX_FILES",
+    "SKIPPED_FOLDERS",
+    "CompareReport",
+    "Solutions",
+    "compare",
+    "instance_files",
+    "load_solutions",
+    "plot",
+    "summarise",
+]
 
 #: Where ``mgc compare`` keeps its store unless told otherwise.
 DEFAULT_STORE = os.path.join(".mgc", "studies.sqlite")
@@ -221,7 +234,6 @@ def instance_files(paths: Sequence[str | os.PathLike[str]], *,
     [('b.json', True), ('sub/a.json.gz', True)]
     >>> folder.cleanup()
     """
-    from mgc.instance import memory_budget_bytes
     from mgc.validation import check_budget
 
     out: dict[str, tuple[Path, bool]] = {}
@@ -344,8 +356,8 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
     ``store`` is a :class:`~mgc.studies.Store`; ``options`` maps a method name to its solve
     options; the other arguments go to :func:`mgc.studies.run_jobs`.
     """
-    from mgc.errors import FormatError
     import mgc
+    from mgc.errors import FormatError
     from mgc.solvers import method_info
     from mgc.studies.jobs import Job
     from mgc.studies.runner import run_jobs
