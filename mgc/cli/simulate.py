@@ -19,7 +19,9 @@ second.
 ``--config FILE`` reads parameters from a TOML or JSON table (the names of
 :class:`mgc.sim.SimulationConfig`); options override it. Nonsense (no robots, a negative
 speed, a round shorter than a sensing step, an unknown planner, a world smaller than a
-footprint, a bad file name) is one line on stderr and exit status 2, before any work.
+footprint, a bad file name, a trial that would not fit in memory or, without ``--force``,
+would run for hours: :mod:`mgc.sim.cost`) is one line on stderr and exit status 2, before
+any work.
 """
 
 from __future__ import annotations
@@ -72,6 +74,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speed", type=float, default=4.0, metavar="X",
                         help="simulated seconds per second of --animate (default: 4.0)")
     parser.add_argument("--dpi", type=float, default=None, help="resolution of a raster plot (default: the house style's 200)")
+    parser.add_argument("--force", action="store_true", help="run a trial whose estimated "
+                        "work is beyond the limit (mgc.sim.cost.WORK_LIMIT)")
 
 
 def _value(param, flag: str, text: str):
@@ -149,9 +153,12 @@ def run(args: argparse.Namespace) -> int:
         check_path(args.plot, dpi=args.dpi)
     if args.trace:
         check_table_path(args.trace, (".csv",), "--trace")
+    from mgc.sim import cost
     from mgc.sim.simulation import Simulation
 
     record = bool(args.plot or args.animate)
+    cost.check(config, config.components(), record_paths=record, trace=args.trace,
+               force=args.force)
     result = Simulation(config).run(trace=args.trace, record_paths=record,
                                     record_rounds=() if args.round is None else (args.round,))
     if args.plot:

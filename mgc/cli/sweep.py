@@ -34,6 +34,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--retry-errors", action="store_true", help="rerun trials stored as errors")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--force", action="store_true", help="run a sweep beyond the size "
+                        "limits (mgc.sim.sweep.MAX_TRIALS, the work limits of mgc.sim.cost)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -46,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
     from mgc.studies.store import Store, write_table
     from mgc.validation import check_int
 
-    sweep = Sweep.from_file(args.config)  # every trial checked here, before any work
+    sweep = Sweep.from_file(args.config, force=args.force)  # every trial checked, before any work
     if args.out:
         check_table_path(args.out, (".csv", ".parquet"), "--out")
     if args.workers is not None:

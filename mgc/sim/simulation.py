@@ -45,6 +45,7 @@ import numpy as np
 from mgc.errors import InvalidArgumentError
 from mgc.motion.primitives import Primitives
 from mgc.objective import evaluate
+from mgc.sim import cost
 from mgc.sim._pairs import prepare as prepare_index
 from mgc.sim._pairs import uses_index
 from mgc.sim.beliefs import Belief
@@ -133,7 +134,9 @@ class Simulation:
     role's base (:mod:`mgc.sim.registry`). Everything is checked here, before any work
     (a world smaller than the footprint of the sensor given, a part of the wrong kind); the
     planner is warmed here, so ``wall_seconds`` and ``planner_seconds`` exclude imports and
-    compilation.
+    compilation. A trial that could not fit in memory is refused here too
+    (:func:`mgc.sim.cost.check`; :meth:`run` checks again with the recorded paths), and
+    ``mgc simulate`` also refuses one that would run for hours unless forced.
 
     >>> from mgc.sim import CameraSensor
     >>> sim = Simulation(SimulationConfig(robots=2, targets=5, rounds=2), sensor=CameraSensor())
@@ -158,6 +161,7 @@ class Simulation:
             ("planner", planner), ("metrics", metrics)) if part is not None}
         self.config = (config or SimulationConfig()).check()
         self.parts = self.config.components(**given)
+        cost.check(self.config, self.parts, force=True)  # memory, before any work
         if given.keys() & {"world", "sensor", "primitives"}:
             cfg, p = self.config, self.parts
             highest = cfg.z_max if p.primitives.commands[:, 2].max() > 0 else cfg.altitude
@@ -186,6 +190,8 @@ class Simulation:
         wanted = frozenset(check_int(f"record_rounds[{i}]", r, minimum=0,
                                      maximum=self.config.rounds - 1)
                            for i, r in enumerate(record_rounds))
+        if record_paths:
+            cost.check(self.config, self.parts, record_paths=True, force=True)
         if trace is None:
             return self._run(None, record_paths, wanted)
         with Trace(trace) as tr:

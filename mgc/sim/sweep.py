@@ -21,7 +21,14 @@ across planners and team sizes (common random numbers, :mod:`mgc.sim.simulation`
 differences between grid points are paired.
 
 Every configuration is checked before anything runs; an error names the file, the
-parameter and the value (:class:`~mgc.errors.InvalidArgumentError`).
+parameter and the value (:class:`~mgc.errors.InvalidArgumentError`). So are the sizes: the
+number of trials (grid points x ``trials``) is counted before the grid is expanded (at most
+:data:`MAX_TRIALS`; never more than the memory budget holds, :data:`TRIAL_BYTES` each),
+each point's trial against the memory budget and the work limit of
+:mod:`mgc.sim.cost`, and the whole sweep's work against :data:`SWEEP_WORK_LIMIT` (the
+counts and the work unless ``force``). Two grid points that are the same trial (a value
+listed twice, ``1`` and ``1.0``) are refused: they would count one experiment several times
+and fake its statistics (``trials`` gives repeats, each with its own seed).
 """
 
 from __future__ import annotations
@@ -41,13 +48,22 @@ from mgc.sim.config import SimulationConfig
 from mgc.validation import check_int
 
 __all__ = ["Sweep", "read_parameters", "simulator_version", "simulate_task", "check_trial",
-           "trial_jobs",
+           "MAX_TRIALS", "SWEEP_WORK_LIMIT", "TRIAL_BYTES", "trial_jobs",
            "run_sweep", "SweepReport", "tidy_rows", "aggregate", "mean_ci", "ROUND_SERIES"]
 
 #: Per-round series kept in each trial's record (``<name>_by_round``).
 ROUND_SERIES = ("tracked", "held", "quality", "planned_objective", "realised_objective",
                 "planner_seconds", "views_per_target", "nearest_robot_distance", "reacquired")
 
+
+#: Trials a sweep may have unless forced.
+MAX_TRIALS = 100_000
+
+#: Entity-steps of work a whole sweep may take unless forced (:mod:`mgc.sim.cost`).
+SWEEP_WORK_LIMIT = 1e12
+
+#: Bytes a sweep holds per trial (its configuration, job, stored row and tidy row).
+TRIAL_BYTES = 16 * 1024
 
 #: Modules of ``mgc/sim`` that :func:`simulator_version` leaves out: they analyse trials and
 #: compute none.
@@ -201,7 +217,8 @@ class Sweep:
     source: str | None = None
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any], *, source: str | None = None) -> "Sweep":
+    def from_dict(cls, data: Mapping[str, Any], *, source: str | None = None,
+                  force: bool = False) -> "Sweep":
         try:
             known = ("trials", "seed", "base", "grid")
             for key in data:
@@ -228,15 +245,72 @@ class Sweep:
                     raise InvalidArgumentError(f"grid.{key}", values, "must be a non-empty list")
             trials = check_int("trials", data.get("trials", 1), minimum=1)
             seed = check_int("seed", data.get("seed", 0), minimum=0)
+            count = math.prod(len(v) for v in grid.values()) * trials
+            if count > MAX_TRIALS and not force:
+                points = count // trials
+                shape = " x ".join(str(len(v)) for v in grid.values()) or "1"
+                by_grid = points > MAX_TRIALS or trials == 1
+                raise InvalidArgumentError(
+                    "grid" if by_grid else "trials", f"{shape} points" if by_grid else trials,
+                    f"{points} grid point{'s' * (points != 1)} x {trials} trial"
+                    f"{'s' * (trials != 1)} = {count:.3g} trials, more than the {MAX_TRIALS} a "
+                    "sweep may have (give --force to run them anyway)")
+            from mgc.instance import memory_budget_bytes
+
+            budget = memory_budget_bytes()
+            if count * TRIAL_BYTES > budget:  # the jobs and rows themselves: never forced
+                raise InvalidArgumentError("trials", trials, f"{count:.3g} trials need about "
+                                           f"{count * TRIAL_BYTES / 2**30:.3g} GiB to hold "
+                                           f"their jobs and rows, more than the "
+                                           f"{budget / 2**30:.3g} GiB allowed")
             sweep = cls(dict(base), {k: list(v) for k, v in grid.items()}, trials, seed, source)
-            sweep.points()  # check every configuration now, before any work
+            sweep._check(sweep.points(), force)  # every configuration, before any work
             return sweep
         except InvalidArgumentError as exc:
             raise exc.with_source(source) if source and not exc.source else exc
 
     @classmethod
-    def from_file(cls, path: str | os.PathLike[str]) -> "Sweep":
-        return cls.from_dict(read_parameters(path), source=str(path))
+    def from_file(cls, path: str | os.PathLike[str], *, force: bool = False) -> "Sweep":
+        return cls.from_dict(read_parameters(path), source=str(path), force=force)
+
+    def _check(self, points: Sequence[tuple[dict[str, Any], SimulationConfig]],
+               force: bool) -> None:
+        """Refuse repeated points and sizes beyond the limits (module docstring)."""
+        from mgc.sim import cost
+
+        keys = list(self.grid)
+        seen: dict[str, dict[str, Any]] = {}
+        work = 0.0
+        for labels, cfg in points:
+            coords = {k: labels[k] for k in keys}
+            where = ", ".join(f"{k}={v!r}" for k, v in coords.items())
+            if labels["trial"] == 0:
+                canonical = _canonical(cfg)
+                if canonical in seen:
+                    first = seen[canonical]
+                    other = ", ".join(f"{k}={v!r}" for k, v in first.items())
+                    differ = [k for k in keys if repr(first[k]) != repr(coords[k])]
+                    key = differ[0] if differ else next(
+                        k for k in keys if [repr(v) for v in self.grid[k]].count(
+                            repr(coords[k])) > 1)
+                    raise InvalidArgumentError(
+                        f"grid.{key}", list(self.grid[key]), f"the grid points {other} and "
+                        f"{where} are the same trial: repeated values would count one "
+                        "configuration several times and fake its statistics (list each "
+                        "value once; trials gives repeats)")
+                seen[canonical] = coords
+                try:
+                    one = cost.check(cfg, cfg.components(), force=force).work
+                except InvalidArgumentError as exc:
+                    raise InvalidArgumentError(exc.field, exc.value, exc.reason
+                                               + (f" (grid point {where})" if where else "")
+                                               ) from None
+            work += one
+        if work > SWEEP_WORK_LIMIT and not force:
+            raise InvalidArgumentError("trials", self.trials, f"the sweep needs about "
+                                       f"{work:.3g} entity-steps of work, more than the "
+                                       f"{SWEEP_WORK_LIMIT:.3g} allowed (give --force to run "
+                                       "it anyway)")
 
     def points(self) -> list[tuple[dict[str, Any], SimulationConfig]]:
         """``(labels, config)`` for every trial: labels are the grid values, ``trial`` and
@@ -264,6 +338,20 @@ class Sweep:
     def to_dict(self) -> dict[str, Any]:
         return {"trials": self.trials, "seed": self.seed, "base": dict(self.base),
                 "grid": {k: list(v) for k, v in self.grid.items()}}
+
+
+def _canonical(cfg: SimulationConfig) -> str:
+    """The trial ``cfg`` describes, seed aside, as text: its parameters with every role's
+    component resolved (``robot_motion = None`` is ``"kinematic"`` without ``max_accel``)."""
+    from mgc.sim import registry
+
+    values = cfg.values()
+    d = {**cfg.to_dict(), "seed": None}
+    for role in registry.roles():
+        selector = registry.role(role).selector
+        if selector is not None:
+            d[selector] = registry.selected(role, values)
+    return json.dumps(d, sort_keys=True)
 
 
 def trial_jobs(points: Sequence[tuple[dict[str, Any], SimulationConfig]]) -> list:

@@ -230,3 +230,35 @@ def test_a_stored_trial_is_checked_against_its_invariants():
         assert problem and key.split("_by_round")[0] in problem, key
     shifted = dict(record, mean_tracked=record["mean_tracked"] + 0.5)
     assert "not the mean" in sw.check_trial(params, shifted)
+
+
+@pytest.mark.parametrize("data,words", [
+    ({"trials": 1, "grid": {"max_target_speed": [0.5, 0.5, 0.5, 0.5, 0.5]}},
+     "grid.max_target_speed = [0.5, 0.5, 0.5, 0.5, 0.5]: the grid points"),
+    ({"trials": 3, "grid": {"robots": [1, 1.0]}}, "grid.robots = [1, 1.0]"),
+    ({"grid": {"robot_motion": ["kinematic", None]}}, "are the same trial"),
+    ({"trials": 10 ** 9}, "1e+09 trials, more than the 100000"),
+    ({"trials": 1e9}, "1e+09 trials, more than the 100000"),
+    ({"grid": {"robots": list(range(1, 1001)), "targets": list(range(1000))}},
+     "grid = '1000 x 1000 points'"),
+    ({"grid": {"targets": [10, 10 ** 9]}}, "targets = 1000000000: needs about"),
+    ({"base": {"rounds": 10 ** 8}}, "rounds = 100000000: needs about"),
+    ({"base": {"rounds": 3 * 10 ** 6}}, "entity-steps of work"),
+])
+def test_issue_20_sweep_sizes_and_repeats_are_refused_before_any_work(data, words):
+    import time
+
+    t = time.perf_counter()
+    with pytest.raises(InvalidArgumentError, match=None) as info:
+        sw.Sweep.from_dict(data, source="s.toml")
+    assert words in str(info.value) and str(info.value).startswith("s.toml: ")
+    assert time.perf_counter() - t < 30  # no expansion of the grid
+
+
+def test_force_lifts_the_work_and_count_limits_not_memory():
+    big = {"base": {"rounds": 3 * 10 ** 6}}
+    assert sw.Sweep.from_dict(big, force=True).base["rounds"] == 3 * 10 ** 6
+    with pytest.raises(InvalidArgumentError, match="to hold their jobs"):
+        sw.Sweep.from_dict({"trials": 10 ** 12}, force=True)
+    with pytest.raises(InvalidArgumentError, match="memory"):
+        sw.Sweep.from_dict({"grid": {"targets": [10 ** 9]}}, force=True)
