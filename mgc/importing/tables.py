@@ -90,8 +90,10 @@ def column_label(table: Table, col: int) -> str:
     return repr(table.header[col]) if table.header is not None else str(col + 1)
 
 
-def numbers(table: Table, col: int, *, empty: float | None = None) -> np.ndarray:
-    """Column ``col`` as finite floats; the first bad cell is an error naming line and column."""
+def numbers(table: Table, col: int, *, empty: float | None = None,
+            limit: float | None = None) -> np.ndarray:
+    """Column ``col`` as finite floats (at most ``limit`` in magnitude); the first bad cell is
+    an error naming line and column."""
     out = np.empty(len(table.rows))
     for r, row in enumerate(table.rows):
         text = row[col]
@@ -99,8 +101,13 @@ def numbers(table: Table, col: int, *, empty: float | None = None) -> np.ndarray
             out[r] = empty
             continue
         value = number(text)
-        if value is None or not math.isfinite(value):
-            why = "not a number" if value is None else "not a finite number"
+        if value is None or not math.isfinite(value) or (limit is not None and abs(value) > limit):
+            if value is None:
+                why = "not a number"
+            elif not math.isfinite(value):
+                why = "not a finite number"
+            else:
+                why = f"a coordinate beyond {limit:g} (distances between such positions overflow)"
             raise FormatError(f"line {table.lines[r]}, column {column_label(table, col)}", text,
                               why, source=table.source)
         out[r] = value
