@@ -123,20 +123,18 @@ def _parameters(args: argparse.Namespace) -> dict:
 
 
 def check_table_path(path: str, suffixes: tuple[str, ...], field: str):
-    """A table path (``--trace``, ``--out``): a known extension, in an existing folder."""
+    """A table path (``--trace``, ``--out``): a known extension, then what
+    :func:`mgc.files.check_output_path` checks (an existing folder, a regular file or none;
+    a symlink is written through)."""
     from pathlib import Path
 
     from mgc.errors import InvalidArgumentError
+    from mgc.files import check_output_path
 
-    p = Path(path)
-    if p.suffix.lower() not in suffixes:
+    if Path(path).suffix.lower() not in suffixes:
         raise InvalidArgumentError(field, path, f"must end in {' or '.join(suffixes)}")
-    folder = p.parent if str(p.parent) else Path(".")
-    if not folder.is_dir():
-        raise InvalidArgumentError(field, path, f"the folder {str(folder)!r} does not exist")
-    if p.exists() and not p.is_file():
-        raise InvalidArgumentError(field, path, "exists and is not a regular file")
-    return p
+    check_output_path(path)
+    return Path(path)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -67,8 +67,9 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"points": points, "trials": len(report.rows),
                           "computed": report.computed, "from_store": report.from_store,
-                          "errors": report.errors, "seconds": report.seconds,
-                          "table": args.out}, allow_nan=False))
+                          "errors": report.errors, "failed": report.failed,
+                          "recomputed": report.recomputed,
+                          "seconds": report.seconds, "table": args.out}, allow_nan=False))
         return 1 if report.errors else 0
     head = (*report.keys, "trials", "mean tracked [95% CI]", "mean quality [95% CI]",
             "planner s")
@@ -83,7 +84,11 @@ def run(args: argparse.Namespace) -> int:
     for r in report.rows:
         if r["error"]:
             print(f"error: trial {r['trial']} seed {r['seed']}: {r['error']}")
-    print(f"{len(report.rows)} trials: {report.computed} computed, {report.from_store} from "
-          f"the store, {report.errors} errors, {report.seconds:.2f} s"
+    again = (f" ({report.recomputed} of them stored rows that failed their check)"
+             if report.recomputed else "")
+    failed = (f" ({report.failed} not stored: the cluster or the machine failed under them)"
+              if report.failed else "")
+    print(f"{len(report.rows)} trials: {report.computed} computed{again}, {report.from_store} "
+          f"from the store, {report.errors} errors{failed}, {report.seconds:.2f} s"
           + (f"; table written to {args.out}" if args.out else ""))
     return 1 if report.errors else 0

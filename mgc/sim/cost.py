@@ -37,7 +37,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mgc.errors import InvalidArgumentError
+from mgc.instance import memory_budget_bytes
+from mgc.validation import check_budget
 
 __all__ = ["Cost", "estimate", "check", "WORK_LIMIT", "SIZE_PARAMETERS", "BASE_BYTES"]
 
@@ -116,39 +117,29 @@ def _culprit(config: Any, parts: Any, record: bool, trace: bool, what: str) -> s
     return name
 
 
-def _amount(need: float, limit: float, unit: str, what: str) -> str:
-    if unit == "bytes":
-        return (f"about {need / 2**30:.3g} GiB of {what}, more than the "
-                f"{limit / 2**30:.3g} GiB allowed")
-    return f"about {need:.3g} {unit} of {what}, more than the {limit:.3g} allowed"
-
-
 def check(config: Any, parts: Any, *, record_paths: bool = False,
           trace: str | os.PathLike[str] | None = None, force: bool = False) -> Cost:
-    """The trial's :class:`Cost`, or an :class:`~mgc.errors.InvalidArgumentError` (module
-    docstring) before any work: memory beyond the budget, work beyond :data:`WORK_LIMIT`
+    """The trial's :class:`Cost`, or an :class:`~mgc.errors.InvalidArgumentError`
+    (:func:`mgc.validation.check_budget`'s, module docstring) before any work: memory beyond the budget, work beyond :data:`WORK_LIMIT`
     (unless ``force``), a ``trace`` larger than its folder's free space."""
-    from mgc.instance import memory_budget_bytes
-
     cost = estimate(config, parts, record_paths=record_paths, trace=trace is not None)
     budget = memory_budget_bytes()
     if cost.memory > budget:
         name = _culprit(config, parts, record_paths, trace is not None, "memory")
-        raise InvalidArgumentError(name, getattr(config, name), "needs " + _amount(
-            cost.memory, budget, "bytes", "memory") + (" with the recorded paths of --plot "
-                                                      "or --animate" if record_paths else "")
-            + " (set MGC_MAX_BYTES to change the limit)")
+        check_budget(name, getattr(config, name), need=cost.memory, limit=budget,
+                     what="memory" + (" with the recorded paths of a figure or animation"
+                                      if record_paths else ""),
+                     override="set MGC_MAX_BYTES to change the limit")
     if cost.work > WORK_LIMIT and not force:
         name = _culprit(config, parts, record_paths, trace is not None, "work")
-        raise InvalidArgumentError(name, getattr(config, name), "needs " + _amount(
-            cost.work, WORK_LIMIT, "entity-steps", "work") + " (give --force to run it anyway)")
+        check_budget(name, getattr(config, name), need=cost.work, limit=WORK_LIMIT,
+                     what="work", unit="entity-steps", override="give --force to run it anyway")
     if trace is not None:
         folder = Path(trace).parent if str(Path(trace).parent) else Path(".")
         try:
             free = shutil.disk_usage(folder).free
         except OSError:
             free = math.inf
-        if cost.trace > free:
-            raise InvalidArgumentError("--trace", os.fspath(trace), "needs " + _amount(
-                cost.trace, free, "bytes", "disk") + " in its folder")
+        check_budget("--trace", os.fspath(trace), need=cost.trace, limit=free,
+                     what="disk space in its folder")
     return cost

@@ -44,14 +44,13 @@ block.
 corners of a robot's footprint polygon on the ground, counter-clockwise seen from above, for
 a sensor whose footprint is one (the camera's image rectangle,
 :meth:`~mgc.sim.sensors.Sensor.footprint`; empty for the disc, whose radius says it all), so
-that ``in_view`` can be recomputed from the trace for every sensor. It goes to a temporary
-file renamed over the target at the end.
+that ``in_view`` can be recomputed from the trace for every sensor. It is streamed to a
+temporary file renamed over the target at the end (:func:`mgc.files.open_atomic`).
 """
 
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -59,6 +58,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from mgc.errors import InvalidArgumentError
+from mgc.files import open_atomic
 from mgc.sensing.quality import quality_kinds
 from mgc.sim.planners import Plan
 from mgc.sim.sensors import Measurements, Sensor, level_poses
@@ -211,17 +211,25 @@ def nearest_teammate(xy: np.ndarray) -> np.ndarray:
 
 
 class Trace:
-    """The trace CSV (see the module docstring); use as a context manager."""
+    """The trace CSV (see the module docstring); use as a context manager. Written through
+    :func:`mgc.files.open_atomic`: the old file stays until the trace is complete, a failed
+    or interrupted run leaves no partial file (its temporary is removed, or swept by the next
+    write after a SIGKILL), and a symlink is written through, not replaced."""
 
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
-        folder = self.path.parent if str(self.path.parent) else Path(".")
-        fd, self._tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=folder)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(self._tmp, 0o666 & ~mask)  # mkstemp creates 0600; give the usual file mode
-        self._fh = os.fdopen(fd, "w", newline="")
-        self._fh.write(",".join(TRACE_COLUMNS) + "\n")
+        self._writer: Any = None
+        self._fh: Any = None
+
+    def __enter__(self) -> "Trace":
+        self._writer = open_atomic(self.path)
+        self._fh = self._writer.__enter__()
+        self._fh.write((",".join(TRACE_COLUMNS) + "\n").encode())
+        return self
+
+    def __exit__(self, *exc: Any) -> Any:
+        writer, self._writer, self._fh = self._writer, None, None
+        return writer.__exit__(*exc)
 
     def write(self, t: float, robots: np.ndarray, radii: np.ndarray, targets: np.ndarray,
               in_view: np.ndarray, corners: np.ndarray | None = None) -> None:
@@ -249,20 +257,4 @@ class Trace:
 
     def _rows(self, rows: np.ndarray, fmt: str) -> None:
         # One formatting of the whole block (np.savetxt formats row by row, 10x slower).
-        self._fh.write(((fmt + "\n") * rows.shape[0]) % tuple(rows.ravel().tolist()))
-
-    def close(self, *, keep: bool = True) -> None:
-        self._fh.close()
-        if keep:
-            os.replace(self._tmp, self.path)
-        else:
-            try:
-                os.unlink(self._tmp)
-            except FileNotFoundError:
-                pass
-
-    def __enter__(self) -> "Trace":
-        return self
-
-    def __exit__(self, exc_type, *exc: Any) -> None:
-        self.close(keep=exc_type is None)
+        self._fh.write((((fmt + "\n") * rows.shape[0]) % tuple(rows.ravel().tolist())).encode())

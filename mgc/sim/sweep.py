@@ -44,8 +44,10 @@ from pathlib import Path
 from typing import Any
 
 from mgc.errors import InvalidArgumentError
+from mgc.files import read_config
 from mgc.sim.config import SimulationConfig
-from mgc.validation import check_int
+from mgc.instance import memory_budget_bytes
+from mgc.validation import check_budget, check_distinct, check_int
 
 __all__ = ["Sweep", "read_parameters", "simulator_version", "simulate_task", "check_trial",
            "MAX_TRIALS", "SWEEP_WORK_LIMIT", "TRIAL_BYTES", "trial_jobs",
@@ -71,26 +73,14 @@ _NOT_SIMULATOR = frozenset({"study.py"})
 
 
 def read_parameters(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """A TOML (``.toml``) or JSON (``.json``) file of parameters as a dict; one-line errors
-    naming the file."""
-    p = Path(path)
-    suffix = p.suffix.lower()
+    """A TOML (``.toml``) or JSON (``.json``) file of parameters as a dict, read by
+    :func:`mgc.files.read_config` (a regular file of at most 1 MiB, nested at most 100
+    levels: a FIFO, ``/dev/zero`` or a 100,000-deep document is one error, never a hang, a
+    full memory or a RecursionError); one-line errors naming the file."""
+    suffix = Path(path).suffix.lower()
     if suffix not in (".toml", ".json"):
-        raise InvalidArgumentError("config", str(p), "must be a .toml or .json file")
-    text = p.read_bytes()  # FileNotFoundError propagates as such
-    try:
-        if suffix == ".toml":
-            import tomllib
-
-            data = tomllib.loads(text.decode("utf-8"))
-        else:
-            data = json.loads(text.decode("utf-8"))
-    except (UnicodeDecodeError, ValueError) as exc:  # TOMLDecodeError, JSONDecodeError
-        raise InvalidArgumentError("", str(p), f"not valid {suffix[1:].upper()}: {exc}",
-                                   source=str(p)) from None
-    if not isinstance(data, dict):
-        raise InvalidArgumentError("", str(p), "must hold a table of parameters", source=str(p))
-    return data
+        raise InvalidArgumentError("config", os.fspath(path), "must be a .toml or .json file")
+    return read_config(path)  # FileNotFoundError propagates as such
 
 
 #: Source folders of the simulator besides ``mgc/sim``: the motion primitives it flies.
@@ -245,24 +235,19 @@ class Sweep:
                     raise InvalidArgumentError(f"grid.{key}", values, "must be a non-empty list")
             trials = check_int("trials", data.get("trials", 1), minimum=1)
             seed = check_int("seed", data.get("seed", 0), minimum=0)
+            for key, values in grid.items():
+                check_distinct(f"grid.{key}", values)
             count = math.prod(len(v) for v in grid.values()) * trials
-            if count > MAX_TRIALS and not force:
-                points = count // trials
-                shape = " x ".join(str(len(v)) for v in grid.values()) or "1"
-                by_grid = points > MAX_TRIALS or trials == 1
-                raise InvalidArgumentError(
-                    "grid" if by_grid else "trials", f"{shape} points" if by_grid else trials,
-                    f"{points} grid point{'s' * (points != 1)} x {trials} trial"
-                    f"{'s' * (trials != 1)} = {count:.3g} trials, more than the {MAX_TRIALS} a "
-                    "sweep may have (give --force to run them anyway)")
-            from mgc.instance import memory_budget_bytes
-
-            budget = memory_budget_bytes()
-            if count * TRIAL_BYTES > budget:  # the jobs and rows themselves: never forced
-                raise InvalidArgumentError("trials", trials, f"{count:.3g} trials need about "
-                                           f"{count * TRIAL_BYTES / 2**30:.3g} GiB to hold "
-                                           f"their jobs and rows, more than the "
-                                           f"{budget / 2**30:.3g} GiB allowed")
+            points = count // trials
+            shape = " x ".join(str(len(v)) for v in grid.values()) or "1"
+            by_grid = points > MAX_TRIALS or trials == 1
+            field_name, value = ("grid", f"{shape} points") if by_grid else ("trials", trials)
+            if not force:
+                check_budget(field_name, value, need=count, limit=MAX_TRIALS, unit="trials",
+                             what="work", override="give --force to run them anyway")
+            check_budget(field_name, value, need=count * TRIAL_BYTES,
+                         limit=memory_budget_bytes(), what="memory for the jobs and rows of "
+                         f"{count:.3g} trials")  # never forced
             sweep = cls(dict(base), {k: list(v) for k, v in grid.items()}, trials, seed, source)
             sweep._check(sweep.points(), force)  # every configuration, before any work
             return sweep
@@ -306,11 +291,10 @@ class Sweep:
                                                + (f" (grid point {where})" if where else "")
                                                ) from None
             work += one
-        if work > SWEEP_WORK_LIMIT and not force:
-            raise InvalidArgumentError("trials", self.trials, f"the sweep needs about "
-                                       f"{work:.3g} entity-steps of work, more than the "
-                                       f"{SWEEP_WORK_LIMIT:.3g} allowed (give --force to run "
-                                       "it anyway)")
+        if not force:
+            check_budget("trials", self.trials, need=work, limit=SWEEP_WORK_LIMIT,
+                         unit="entity-steps", what="work for the whole sweep",
+                         override="give --force to run it anyway")
 
     def points(self) -> list[tuple[dict[str, Any], SimulationConfig]]:
         """``(labels, config)`` for every trial: labels are the grid values, ``trial`` and
@@ -367,7 +351,9 @@ def trial_jobs(points: Sequence[tuple[dict[str, Any], SimulationConfig]]) -> lis
 @dataclass
 class SweepReport:
     """What :func:`run_sweep` did: tidy ``rows`` (one per trial, in sweep order), the grid's
-    ``keys``, and the runner's counts."""
+    ``keys``, the runner's counts (``errors`` includes the ``failed`` trials: their worker or
+    the machine failed under them, nothing stored), and the ``problems`` of stored rows
+    computed again."""
 
     rows: list[dict[str, Any]]
     keys: list[str]
@@ -375,6 +361,14 @@ class SweepReport:
     from_store: int
     errors: int
     seconds: float
+    problems: list[str] = field(default_factory=list)
+    failed: int = 0
+
+    @property
+    def recomputed(self) -> int:
+        """Stored trials that failed their check (:func:`check_trial`, the row's digest) and
+        were computed again."""
+        return len(self.problems)
 
 
 def tidy_rows(outcomes: Sequence[Any]) -> list[dict[str, Any]]:
@@ -404,7 +398,8 @@ def run_sweep(sweep: Sweep, *, store: Any, workers: int | None = None,
                       scheduler_file=scheduler_file, retry_errors=retry_errors,
                       progress=progress)
     return SweepReport(tidy_rows(report.outcomes), list(sweep.grid), report.computed,
-                       report.from_store, report.errors, report.seconds)
+                       report.from_store, report.errors, report.seconds,
+                       list(report.problems), report.failed)
 
 
 def mean_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float, float]:

@@ -110,3 +110,67 @@ def test_the_readme_trial(capsys):
     doc = json.loads(capsys.readouterr().out)
     assert round(doc["summary"]["mean_tracked"], 3) == 23.175
     assert "mean tracked 23.175 of 50" in (Path(__file__).resolve().parents[2] / "README.md").read_text()
+
+
+@pytest.mark.parametrize("command", ["simulate", "sweep"])
+def test_issue_20_config_files_are_read_safely(tmp_path, capsys, command):
+    """A FIFO hung, /dev/zero exhausted memory, 100,000-deep nesting raised RecursionError."""
+    import os
+
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    zero = tmp_path / "zero.toml"
+    zero.symlink_to("/dev/zero")
+    deep = tmp_path / "deep.json"
+    deep.write_text('{"a":' * 100_000 + "1" + "}" * 100_000)
+    for path, words in ((fifo, "FIFO"), (zero, "character device"), (deep, "nested too deeply")):
+        argv = ["simulate", "--config", str(path)] if command == "simulate" else ["sweep", str(path)]
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert words in err and err.count("\n") == 1 and str(path) in err
+
+
+def _temporaries(folder):
+    return sorted(p.name for p in folder.iterdir() if p.name.endswith(".tmp"))
+
+
+@pytest.mark.slow
+def test_issue_20_an_interrupted_trace_leaves_the_old_file_and_no_temporary(tmp_path):
+    """A killed --trace left its 20 MB temporary behind."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    trace = tmp_path / "t.csv"
+    trace.write_text("the old trace\n")
+    cmd = [sys.executable, "-m", "mgc", "simulate", "--rounds", "400", "--targets", "400",
+           "--trace", str(trace)]
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                stdin=subprocess.DEVNULL)
+        deadline = time.monotonic() + 120
+        while not _temporaries(tmp_path) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert _temporaries(tmp_path), "the trace never started"
+        proc.send_signal(sig)
+        proc.wait(timeout=60)
+        assert proc.returncode != 0
+        assert _temporaries(tmp_path) == [] and trace.read_text() == "the old trace\n"
+    from mgc.testing.processes import kill_when
+
+    assert kill_when(cmd, lambda: bool(_temporaries(tmp_path))) == -signal.SIGKILL
+    assert _temporaries(tmp_path) and trace.read_text() == "the old trace\n"
+    small = ["simulate", "--rounds", "1", "--robots", "2", "--targets", "3", "--trace", str(trace)]
+    assert main(small) == 0  # the next write of the trace sweeps the dead run's temporary
+    assert _temporaries(tmp_path) == [] and trace.read_text().startswith("t,kind,id")
+
+
+def test_issue_20_a_trace_onto_a_symlink_writes_through_it(tmp_path, capsys):
+    real = tmp_path / "real.csv"
+    real.write_text("old\n")
+    link = tmp_path / "link.csv"
+    link.symlink_to(real)
+    assert main(["simulate", "--rounds", "1", "--robots", "2", "--targets", "3", "--trace",
+                 str(link)]) == 0
+    assert link.is_symlink() and real.read_text().startswith("t,kind,id,x,y,z")

@@ -52,8 +52,8 @@ def test_the_estimate_bounds_what_a_trial_holds(tmp_path):
 def test_issue_20_a_trial_beyond_memory_is_refused_naming_its_parameter(params, name):
     cfg = SimulationConfig.from_dict(params)
     t = time.perf_counter()
-    with pytest.raises(InvalidArgumentError, match=rf"^{name} = .*: needs about .* GiB of "
-                       r"memory, more than the .* GiB allowed"):
+    with pytest.raises(InvalidArgumentError, match=rf"^{name} = .*: needs about .* of "
+                       r"memory, more than the .* allowed \(set MGC_MAX_BYTES"):
         Simulation(cfg)
     assert time.perf_counter() - t < 10
 

@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-from mgc.errors import InvalidArgumentError
+from mgc.errors import FormatError, InvalidArgumentError
 from mgc.sim import sweep as sw
 from mgc.studies import Store
 from mgc.testing.processes import kill_when
@@ -58,7 +58,7 @@ def test_toml_and_json_files(tmp_path):
     a, b = sw.Sweep.from_file(tmp_path / "a.toml"), sw.Sweep.from_file(tmp_path / "a.json")
     assert a.to_dict() == b.to_dict()
     (tmp_path / "bad.toml").write_text("trials = \n")
-    with pytest.raises(InvalidArgumentError, match="bad.toml: not valid TOML"):
+    with pytest.raises(FormatError, match="bad.toml: not valid TOML"):
         sw.Sweep.from_file(tmp_path / "bad.toml")
     with pytest.raises(InvalidArgumentError, match=".toml or .json"):
         sw.Sweep.from_file(tmp_path / "a.yaml")
@@ -234,11 +234,11 @@ def test_a_stored_trial_is_checked_against_its_invariants():
 
 @pytest.mark.parametrize("data,words", [
     ({"trials": 1, "grid": {"max_target_speed": [0.5, 0.5, 0.5, 0.5, 0.5]}},
-     "grid.max_target_speed = [0.5, 0.5, 0.5, 0.5, 0.5]: the grid points"),
-    ({"trials": 3, "grid": {"robots": [1, 1.0]}}, "grid.robots = [1, 1.0]"),
+     "grid.max_target_speed = [0.5, 0.5, 0.5, 0.5, 0.5]: 0.5 is listed 5 times"),
+    ({"trials": 3, "grid": {"robots": [1, 1.0]}}, "grid.robots = [1, 1.0]: 1 is listed 2"),
     ({"grid": {"robot_motion": ["kinematic", None]}}, "are the same trial"),
-    ({"trials": 10 ** 9}, "1e+09 trials, more than the 100000"),
-    ({"trials": 1e9}, "1e+09 trials, more than the 100000"),
+    ({"trials": 10 ** 9}, "trials = 1000000000: needs about 1e+09 trials of work"),
+    ({"trials": 1e9}, "needs about 1e+09 trials of work, more than the 1e+05 allowed"),
     ({"grid": {"robots": list(range(1, 1001)), "targets": list(range(1000))}},
      "grid = '1000 x 1000 points'"),
     ({"grid": {"targets": [10, 10 ** 9]}}, "targets = 1000000000: needs about"),
@@ -258,7 +258,32 @@ def test_issue_20_sweep_sizes_and_repeats_are_refused_before_any_work(data, word
 def test_force_lifts_the_work_and_count_limits_not_memory():
     big = {"base": {"rounds": 3 * 10 ** 6}}
     assert sw.Sweep.from_dict(big, force=True).base["rounds"] == 3 * 10 ** 6
-    with pytest.raises(InvalidArgumentError, match="to hold their jobs"):
+    with pytest.raises(InvalidArgumentError, match="memory for the jobs and rows"):
         sw.Sweep.from_dict({"trials": 10 ** 12}, force=True)
     with pytest.raises(InvalidArgumentError, match="memory"):
         sw.Sweep.from_dict({"grid": {"targets": [10 ** 9]}}, force=True)
+
+
+def test_issue_20_an_edited_stored_trial_is_recomputed_and_counted(tmp_path, capsys):
+    """An edited sweep row printed 1,000,000 targets tracked (of 2)."""
+    from mgc.cli import main
+
+    cfg = tmp_path / "s.json"
+    cfg.write_text(json.dumps({"trials": 2, "base": {"rounds": 2, "targets": 2}}))
+    store = tmp_path / "s.sqlite"
+    args = ["sweep", str(cfg), "--workers", "0", "--store", str(store), "--json",
+            "--no-progress"]
+    assert main(args) == 0
+    first = json.loads(capsys.readouterr().out)
+    with sqlite3.connect(store) as db:
+        key, record = db.execute("SELECT key, record FROM jobs LIMIT 1").fetchone()
+        edited = dict(json.loads(record), mean_tracked=1_000_000.0)
+        db.execute("UPDATE jobs SET record = ? WHERE key = ?", (json.dumps(edited), key))
+    assert main(args) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["recomputed"] == 1 and again["computed"] == 1 and again["from_store"] == 1
+    for a, b in zip(again["points"], first["points"]):  # the edit is not shown
+        assert {k: v for k, v in a.items() if "seconds" not in k} == \
+            {k: v for k, v in b.items() if "seconds" not in k}
+    assert main(args[:-2] + ["--no-progress"]) == 0
+    assert "2 trials: 0 computed, 2 from the store" in capsys.readouterr().out
