@@ -138,7 +138,7 @@ def plot_trial(result: Any, path: str | os.PathLike[str], *, dpi: float | None =
             if ids.size:
                 segs = [tp[:, i] for i in ids]
                 ax.add_collection(LineCollection(segs, colors=col, linestyles=style,
-                                                 linewidths=lw * 0.8, zorder=1))
+                                                 linewidths=lw * 0.7, alpha=0.6, zorder=1))
             handles.append(Line2D([], [], color=col, ls=style, lw=lw, label=f"target: {name}"))
         for code in (STATES["in_view"], STATES["tracked"], STATES["lost"], STATES["never"]):
             ids = np.flatnonzero(final == code)
