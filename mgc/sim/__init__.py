@@ -26,6 +26,9 @@ the docs derive:
 :mod:`~mgc.sim.planners`       :class:`Planner` -- any :func:`mgc.solve` method, random, stay
 :mod:`~mgc.sim.metrics`        :class:`Metrics` and the trace CSV
 :mod:`~mgc.sim.simulation`     the loop: :func:`simulate`, :class:`Simulation`
+:mod:`~mgc.sim.cost`           a trial's memory, work and trace size, checked before work
+:mod:`~mgc.sim.plots`          figures and animations of a trial (``--plot``, ``--animate``)
+:mod:`~mgc.sim.player`         the self-contained HTML player of a trial
 :mod:`~mgc.sim.sweep`          grids of trials on :mod:`mgc.studies` (``mgc sweep``)
 
 >>> from mgc.sim import simulate
@@ -79,6 +82,11 @@ _EXPORTS = {
     "RandomPlanner": "mgc.sim.planners",
     "StayPlanner": "mgc.sim.planners",
     "Metrics": "mgc.sim.metrics",
+    "RoundView": "mgc.sim.simulation",
+    "plot_trial": "mgc.sim.plots",
+    "plot_round": "mgc.sim.plots",
+    "animate": "mgc.sim.plots",
+    "write_player": "mgc.sim.player",
     "Component": "mgc.sim.registry",
     "register_component": "mgc.sim.registry",
     "unregister_component": "mgc.sim.registry",

@@ -4,7 +4,8 @@ Robots and targets start in the central start square. Time advances in sensing s
 ``1 / sensing_rate`` s (10 Hz); every ``round_seconds`` (2 s) a round is planned:
 
 1. each robot's candidate trajectories for the round (:func:`mgc.sim.robots.candidates`:
-   the primitives under the robot motion, inside the world);
+   the primitives under the robot motion, inside the world and the altitudes, and able to
+   brake to rest inside them after the round);
 2. the planner's choice (:meth:`~mgc.sim.planners.Planner.plan_round`) from what the team
    knows (:class:`~mgc.sim.planners.Round`): the estimator's tracks predicted along the
    round and the belief's points, made into the round's MGC instance by the objective;

@@ -9,7 +9,8 @@ import sys
 
 import pytest
 
-MODULES = ["mgc.sim", "mgc.sim.world", "mgc.sim.simulation", "mgc.sim.registry", "mgc.sim.config"]
+MODULES = ["mgc.sim", "mgc.sim.world", "mgc.sim.simulation", "mgc.sim.registry", "mgc.sim.config",
+           "mgc.sim._pairs"]
 
 
 @pytest.mark.parametrize("name", MODULES)
