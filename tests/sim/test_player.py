@@ -75,10 +75,13 @@ def _pixel(page, x, y):
 @pytest.mark.parametrize("sensor", ["disc", "camera"])
 def test_the_player_draws_the_robots_at_the_scrubbed_time_in_chromium(tmp_path, sensor):
     pytest.importorskip("websocket", reason="websocket-client drives Chromium's DevTools")
-    res = _trial(sensor=sensor, robots=3, world=30.0)
+    res = _trial(sensor=sensor, robots=3, world=30.0, planner="random")  # robots that move
     path = player.write_player(res, tmp_path / "trial.html")
     data, _ = _embedded(path)
     last = data["steps"] - 1
+    moved = [np.linalg.norm(_robot_pixels(data, a) - _robot_pixels(data, b), axis=1).max()
+             for a, b in ((last, 17), (17, 0), (0, 31))]
+    assert min(moved) > 5  # every scrub moves some robot on the canvas: a stale frame fails
     with chromium_page() as page:
         page.navigate(path.resolve().as_uri())
         assert page.evaluate("window.mgcPlayer.steps") == data["steps"]
