@@ -8,6 +8,8 @@ table of parameters and a ``[grid]`` table of lists. Every trial is checked befo
 each finished trial is written to the SQLite store at once, so a killed sweep resumes where it
 stopped and a repeated one is answered from the store. Prints the mean of each grid point
 with its 95% confidence interval; ``--out`` writes the tidy table (one row per trial).
+Exit status 0 when every trial ran, 1 when some failed (after writing and printing what
+finished, the failures named), 2 for bad input (before any work).
 """
 
 from __future__ import annotations
@@ -32,6 +34,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--retry-errors", action="store_true", help="rerun trials stored as errors")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--force", action="store_true", help="run a sweep beyond the size "
+                        "limits (mgc.sim.sweep.MAX_TRIALS, the work limits of mgc.sim.cost)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -44,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
     from mgc.studies.store import Store, write_table
     from mgc.validation import check_int
 
-    sweep = Sweep.from_file(args.config)  # every trial checked here, before any work
+    sweep = Sweep.from_file(args.config, force=args.force)  # every trial checked, before any work
     if args.out:
         check_table_path(args.out, (".csv", ".parquet"), "--out")
     if args.workers is not None:
@@ -63,9 +67,10 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"points": points, "trials": len(report.rows),
                           "computed": report.computed, "from_store": report.from_store,
-                          "errors": report.errors, "seconds": report.seconds,
-                          "table": args.out}, allow_nan=False))
-        return 0
+                          "errors": report.errors, "failed": report.failed,
+                          "recomputed": report.recomputed,
+                          "seconds": report.seconds, "table": args.out}, allow_nan=False))
+        return 1 if report.errors else 0
     head = (*report.keys, "trials", "mean tracked [95% CI]", "mean quality [95% CI]",
             "planner s")
     table = [head]
@@ -79,7 +84,11 @@ def run(args: argparse.Namespace) -> int:
     for r in report.rows:
         if r["error"]:
             print(f"error: trial {r['trial']} seed {r['seed']}: {r['error']}")
-    print(f"{len(report.rows)} trials: {report.computed} computed, {report.from_store} from "
-          f"the store, {report.errors} errors, {report.seconds:.2f} s"
+    again = (f" ({report.recomputed} of them stored rows that failed their check)"
+             if report.recomputed else "")
+    failed = (f" ({report.failed} not stored: the cluster or the machine failed under them)"
+              if report.failed else "")
+    print(f"{len(report.rows)} trials: {report.computed} computed{again}, {report.from_store} "
+          f"from the store, {report.errors} errors{failed}, {report.seconds:.2f} s"
           + (f"; table written to {args.out}" if args.out else ""))
-    return 0
+    return 1 if report.errors else 0

@@ -113,6 +113,12 @@ class Estimator(ABC):
         """Append ``extra`` fresh filters (estimators that support :meth:`grow`)."""
         raise NotImplementedError(f"the {self.name} estimator cannot grow its filter bank")
 
+    def lost(self, ids: np.ndarray, t: float) -> np.ndarray:
+        """Which targets of ``ids`` had a track that is lost at time ``t`` (measured before,
+        not within the timeout): a measurement at ``t`` re-acquires them."""
+        last = self.last[ids]
+        return np.isfinite(last) & (t - last > self.timeout + 1e-9)
+
     def observe(self, seen: Measurements, network: Network) -> None:
         """What the team sensed at one sensing step (see the module docstring): the
         measurements go to :meth:`update`."""

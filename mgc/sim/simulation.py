@@ -4,7 +4,8 @@ Robots and targets start in the central start square. Time advances in sensing s
 ``1 / sensing_rate`` s (10 Hz); every ``round_seconds`` (2 s) a round is planned:
 
 1. each robot's candidate trajectories for the round (:func:`mgc.sim.robots.candidates`:
-   the primitives under the robot motion, inside the world);
+   the primitives under the robot motion, inside the world and the altitudes, and able to
+   brake to rest inside them after the round);
 2. the planner's choice (:meth:`~mgc.sim.planners.Planner.plan_round`) from what the team
    knows (:class:`~mgc.sim.planners.Round`): the estimator's tracks predicted along the
    round and the belief's points, made into the round's MGC instance by the objective;
@@ -37,7 +38,7 @@ from __future__ import annotations
 import contextlib
 import os
 import time
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -46,6 +47,9 @@ import numpy as np
 from mgc.errors import InvalidArgumentError
 from mgc.motion.primitives import Primitives
 from mgc.objective import evaluate
+from mgc.sim import cost
+from mgc.sim._pairs import prepare as prepare_index
+from mgc.sim._pairs import uses_index
 from mgc.sim.beliefs import Belief
 from mgc.sim.communication import Communication
 from mgc.sim.config import Components, SimulationConfig, check_footprint
@@ -57,8 +61,9 @@ from mgc.sim.robots import Candidates, RobotMotion, RobotState, candidates
 from mgc.sim.sensors import Measurements, Sensor
 from mgc.sim.targets import TargetMotion
 from mgc.sim.world import World
+from mgc.validation import check_int
 
-__all__ = ["simulate", "Simulation", "SimulationResult", "streams", "STREAMS",
+__all__ = ["simulate", "Simulation", "SimulationResult", "RoundView", "streams", "STREAMS",
            "SIMULATION_FORMAT", "SIMULATION_VERSION", "TIMING_FIELDS"]
 
 SIMULATION_FORMAT = "mgc-simulation"
@@ -76,10 +81,26 @@ def streams(seed: int) -> dict[str, np.random.Generator]:
     return {name: np.random.default_rng([seed, sid]) for name, sid in STREAMS.items()}
 
 
+@dataclass(frozen=True, eq=False)
+class RoundView:
+    """One recorded round (``Simulation.run(record_rounds=...)``): its ``index`` and
+    ``start`` (s), every robot's ``candidates`` and the ``chosen`` rows ``(k,)`` of their
+    ``paths`` (what the robots flew)."""
+
+    index: int
+    start: float
+    candidates: Candidates
+    chosen: np.ndarray
+
+
 @dataclass
 class SimulationResult:
     """What a trial produced: the config, per-round records, per-step arrays, the summary and,
-    when recorded, the robots' ``(steps, k, 3)`` and targets' ``(steps, n, 2)`` positions."""
+    when recorded (``record_paths``), per sensing step: the robots' ``(steps, k, 3)`` and
+    targets' ``(steps, n, 2)`` positions, the footprints' ``radii`` ``(steps, k)`` and
+    polygons ``footprints`` ``(steps, k, V, 2)`` (None for a disc), which targets were
+    ``in_view`` and which had their track ``tracks_held`` ``(steps, n)``; and the ``views``
+    of the rounds asked for (``record_rounds``)."""
 
     config: SimulationConfig
     description: dict[str, Any]
@@ -92,6 +113,10 @@ class SimulationResult:
     robot_paths: np.ndarray | None = None
     target_paths: np.ndarray | None = None
     radii: np.ndarray | None = field(default=None, repr=False)
+    footprints: np.ndarray | None = field(default=None, repr=False)
+    in_view: np.ndarray | None = field(default=None, repr=False)
+    tracks_held: np.ndarray | None = field(default=None, repr=False)
+    views: dict[int, RoundView] = field(default_factory=dict, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         """The ``mgc-simulation`` version 1 document."""
@@ -111,7 +136,9 @@ class Simulation:
     role's base (:mod:`mgc.sim.registry`). Everything is checked here, before any work
     (a world smaller than the footprint of the sensor given, a part of the wrong kind); the
     planner is warmed here, so ``wall_seconds`` and ``planner_seconds`` exclude imports and
-    compilation.
+    compilation. A trial that could not fit in memory is refused here too
+    (:func:`mgc.sim.cost.check`; :meth:`run` checks again with the recorded paths), and
+    ``mgc simulate`` also refuses one that would run for hours unless forced.
 
     >>> from mgc.sim import CameraSensor
     >>> sim = Simulation(SimulationConfig(robots=2, targets=5, rounds=2), sensor=CameraSensor())
@@ -136,12 +163,17 @@ class Simulation:
             ("planner", planner), ("metrics", metrics)) if part is not None}
         self.config = (config or SimulationConfig()).check()
         self.parts = self.config.components(**given)
+        cost.check(self.config, self.parts, force=True)  # memory, before any work
         if given.keys() & {"world", "sensor", "primitives"}:
             cfg, p = self.config, self.parts
             highest = cfg.z_max if p.primitives.commands[:, 2].max() > 0 else cfg.altitude
             check_footprint(min(p.world.width, p.world.height), highest, p.sensor)
         self.description = self.config.describe(self.parts, given=given)
-        self.parts.planner.prepare()  # imports and first-call compilation: not in the timings
+        # Imports and first-call compilation (the planner's, the spatial index's): not in
+        # the timings, at any size.
+        self.parts.planner.prepare()
+        if uses_index(self.config.robots, self.config.targets):
+            prepare_index()
 
     @classmethod
     def from_config(cls, config: SimulationConfig | Mapping[str, Any]) -> "Simulation":
@@ -152,17 +184,23 @@ class Simulation:
         return cls(config)
 
     def run(self, *, trace: str | os.PathLike[str] | None = None,
-            record_paths: bool = False,
+            record_paths: bool = False, record_rounds: Collection[int] = (),
             links: str | os.PathLike[str] | None = None) -> SimulationResult:
         """Run the trial; write the trace CSV to ``trace`` and the communication CSV
-        (:class:`~mgc.sim.metrics.LinkTrace`) to ``links`` if given; keep every position when
-        ``record_paths`` (for plots)."""
+        (:class:`~mgc.sim.metrics.LinkTrace`) to ``links`` if given; keep every position,
+        footprint and target state when ``record_paths`` (for figures and animations), and
+        the candidates of the rounds ``record_rounds`` (:class:`RoundView`)."""
+        wanted = frozenset(check_int(f"record_rounds[{i}]", r, minimum=0,
+                                     maximum=self.config.rounds - 1)
+                           for i, r in enumerate(record_rounds))
+        if record_paths:
+            cost.check(self.config, self.parts, record_paths=True, force=True)
         with contextlib.ExitStack() as files:
             tr = None if trace is None else files.enter_context(Trace(trace))
             lk = None if links is None else files.enter_context(LinkTrace(links))
-            return self._run(tr, record_paths, lk)
+            return self._run(tr, record_paths, wanted, lk)
 
-    def _run(self, trace: Trace | None, record_paths: bool,
+    def _run(self, trace: Trace | None, record_paths: bool, wanted: frozenset[int],
              links: LinkTrace | None = None) -> SimulationResult:
         t_wall = time.perf_counter()
         cfg, p = self.config, self.parts
@@ -175,7 +213,7 @@ class Simulation:
         p.communication.start(rng["communication"])
         p.estimator.reset(cfg.targets)
         p.belief.reset(cfg.targets, p.world)
-        p.metrics.start(p.sensor, rounds=R, steps=S)
+        p.metrics.start(p.sensor, rounds=R, steps=S, robots=cfg.robots)
         log = _Log(trace, record_paths, R * S + 1, cfg.robots, cfg.targets, p)
 
         def sense(index: int, positions: np.ndarray, targets: np.ndarray) -> None:
@@ -184,11 +222,14 @@ class Simulation:
             seen = p.sensor.observe(index / rate, positions, targets, rng["sensor"])
             if links is not None:
                 links.write_network(seen.t, network)
+            reacquired = int(p.estimator.lost(seen.ids, seen.t).sum())
             p.estimator.observe(seen, network)
             p.belief.observe(seen, network)
-            p.metrics.step(index, seen, targets, int(p.estimator.held(seen.t).sum()))
-            log.write(index, seen, targets)
+            held = p.estimator.held(seen.t)
+            p.metrics.step(index, seen, targets, int(held.sum()), reacquired=reacquired)
+            log.write(index, seen, targets, held)
 
+        views: dict[int, RoundView] = {}
         sense(0, robots.positions, tg.positions)
         truth = np.zeros((S, cfg.targets, 2))
         for r in range(R):
@@ -200,6 +241,8 @@ class Simulation:
             plan = p.planner.plan_round(now)
             rows = cands.offsets[:-1] + plan.assignment
             flown = cands.paths[rows]  # (k, S, 3)
+            if r in wanted:
+                views[r] = RoundView(r, start, cands, rows)
             # Fly: the targets move, the robots follow their choice, the team senses.
             for s in range(S):
                 tg = p.targets.step(tg, p.world, dt, rng["targets"])
@@ -212,7 +255,8 @@ class Simulation:
         summary = p.metrics.summary(wall_seconds=time.perf_counter() - t_wall)
         m = p.metrics
         return SimulationResult(cfg, self.description, m.rounds, summary, m.t, m.tracked,
-                                m.held, m.quality, log.robots, log.targets, log.radii())
+                                m.held, m.quality, log.robots, log.targets, log.radii(),
+                                log.footprints, log.in_view, log.held, views)
 
     def _round(self, r: int, robots: RobotState, cands: Candidates,
                rng: np.random.Generator) -> Round:
@@ -236,14 +280,30 @@ class _Log:
         self.trace, self.parts = trace, parts
         self.robots = np.zeros((steps, k, 3)) if record else None
         self.targets = np.zeros((steps, n, 2)) if record else None
+        self.in_view = np.zeros((steps, n), dtype=bool) if record else None
+        self.held = np.zeros((steps, n), dtype=bool) if record else None
+        self.footprints: np.ndarray | None = None
+        self.steps = steps
 
-    def write(self, index: int, seen: Measurements, targets: np.ndarray) -> None:
+    def write(self, index: int, seen: Measurements, targets: np.ndarray,
+              held: np.ndarray) -> None:
+        if self.trace is None and self.robots is None:
+            return
+        sensor = self.parts.sensor
+        in_view = self.parts.metrics.in_view(targets.shape[0], seen.pairs[1])
+        corners = sensor.footprint(seen.robots)
         if self.trace is not None:
-            self.trace.write(seen.t, seen.robots, self.parts.sensor.radius(seen.robots[:, 2]),
-                             targets, self.parts.metrics.in_view(targets.shape[0], seen.pairs[1]))
+            self.trace.write(seen.t, seen.robots, sensor.radius(seen.robots[:, 2]), targets,
+                             in_view, corners)
         if self.robots is not None:
             self.robots[index] = seen.robots
             self.targets[index] = targets
+            self.in_view[index] = in_view
+            self.held[index] = held
+            if corners is not None:
+                if self.footprints is None:
+                    self.footprints = np.zeros((self.steps,) + corners.shape)
+                self.footprints[index] = corners
 
     def radii(self) -> np.ndarray | None:
         return None if self.robots is None else self.parts.sensor.radius(self.robots[..., 2])

@@ -177,7 +177,8 @@ def test_the_communication_csv(tmp_path):
     flags = np.array([[int(r["i_to_j"]), int(r["j_to_i"])] for r in rows])
     assert 0 < flags.mean() < 1  # some messages dropped, some delivered
     # the trace keeps its contract
-    assert trace.read_text().splitlines()[0] == "t,kind,id,x,y,z,footprint_radius,in_view"
+    header = trace.read_text().splitlines()[0].split(",")
+    assert header[:8] == ["t", "kind", "id", "x", "y", "z", "footprint_radius", "in_view"]
     assert res.summary["mean_tracked"] >= 0
 
 

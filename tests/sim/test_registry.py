@@ -75,7 +75,8 @@ def test_help_config_checks_and_registry_agree():
     config accepts exactly the registry's names."""
     options = _options(_simulate_parser())
     params = registry.parameters()
-    cli_own = {"param", "config", "json", "trace", "links", "plot", "dpi"}
+    cli_own = {"param", "config", "json", "trace", "links", "plot", "dpi", "round", "footprints",
+               "animate", "speed", "force"}
     assert set(options) - cli_own == {p.name for p in params}
     assert SimulationConfig.names() == [*SimulationConfig.field_names(),
                                         *(p.name for p in params

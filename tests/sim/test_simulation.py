@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+from mgc.sim.config import SimulationConfig
 from mgc.sim.simulation import TIMING_FIELDS, Simulation, simulate, streams
 
 from .conftest import read_trace, tiny
@@ -25,6 +26,10 @@ def _check_physics(cfg, res, trace_path, *, disc=True):
     assert horizontal.max() <= cfg.robot_speed * (1 + 1e-6) + 1e-6
     vertical = np.abs(step[..., 2]) / dt
     assert vertical.max() <= max(abs(r) for r in cfg.climb_rates) * (1 + 1e-6) + 1e-6
+    if cfg.max_accel is not None:  # from rest, the velocity changes by at most max_accel dt
+        v = np.concatenate([np.zeros((1,) + step.shape[1:]), step / dt])
+        accel = np.linalg.norm(np.diff(v, axis=0), axis=-1) / dt
+        assert accel.max() <= cfg.max_accel * (1 + 1e-4) + 1e-4  # the CSV's 10 digits
     assert (rob["xyz"][..., 2] >= cfg.z_min - 1e-9).all() and (rob["xyz"][..., 2] <= cfg.z_max + 1e-9).all()
     # Robots and targets stay in the world; targets on the ground; targets obey their speed.
     for xyz in (rob["xyz"], tgt["xyz"]):
@@ -38,11 +43,21 @@ def _check_physics(cfg, res, trace_path, *, disc=True):
     seen = tgt["in_view"] == 1
     assert set(np.unique(tgt["in_view"])) <= {0.0, 1.0}
     if disc:
+        assert "corners" not in rob
         clear = np.abs(margin) > 1e-6  # away from the rim (the CSV has 10 digits)
         assert np.array_equal(seen[clear], (margin <= 0)[clear])
-    else:  # the camera's footprint is inside its circumscribed circle
+    else:  # the camera's footprint: the polygon of the trace's corners, in its circle
         assert (margin[seen] <= 1e-6).all()
         assert seen.any()
+        c = rob["corners"]  # (steps, k, 4, 2), counter-clockwise
+        edge = np.roll(c, -1, axis=2) - c
+        rel = tgt["xyz"][:, :, None, None, :2] - c[:, None]  # (steps, n, k, 4, 2)
+        cross = edge[:, None, ..., 0] * rel[..., 1] - edge[:, None, ..., 1] * rel[..., 0]
+        side = cross / np.linalg.norm(edge, axis=-1)[:, None]  # signed distance to each edge
+        inside = side.min(axis=-1)  # > 0 inside a robot's footprint, < 0 outside
+        best = inside.max(axis=-1)  # (steps, n)
+        clear = np.abs(best) > 1e-6
+        assert np.array_equal(seen[clear], (best > 0)[clear]) and clear.mean() > 0.99
     # The per-round "tracked" is the mean of the trace's counts over the round's steps.
     counts = seen.sum(axis=1)
     assert np.array_equal(counts, res.tracked)
@@ -73,6 +88,21 @@ def test_physics_from_the_trace(tmp_path, params):
         tr = read_trace(tmp_path / "t.csv")
         assert np.ptp(tr["robot"]["xyz"][..., 2]) > 0  # altitude does change
         assert np.ptp(tr["robot"]["footprint_radius"]) > 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("params", [
+    dict(seed=3, rounds=20, max_accel=0.5, climb_rates=[-0.5, 0.0, 0.5]),  # 3.27 m/s^2 at z_min
+    dict(seed=2, world=6.0, start_side=6.0, max_accel=0.2, rounds=30),  # 2.57 m/s^2 at a wall
+], ids=["altitude-floor", "wall"])
+def test_issue_22_the_acceleration_limit_holds_at_walls_and_altitude_bounds(tmp_path, params):
+    cfg = SimulationConfig.from_dict(params)
+    res = Simulation(cfg).run(trace=tmp_path / "t.csv")
+    tr = _check_physics(cfg, res, tmp_path / "t.csv")
+    xyz = tr["robot"]["xyz"]
+    bound = xyz[..., 2].min() if "climb_rates" in params else min(xyz[..., :2].min(),
+                                                                   cfg.world - xyz[..., :2].max())
+    assert bound < (1.0 + 0.05 if "climb_rates" in params else 0.05)  # the limit was reached
 
 
 def test_physics_with_the_camera_footprint(tmp_path):
@@ -173,3 +203,21 @@ def test_from_config_and_simulate_with_registered_parameters():
     plain = simulate(tiny(robots=2, targets=6, rounds=2))
     assert _strip(a.run().to_dict()) == _strip(b.to_dict()) == _strip(plain.to_dict())
     assert b.config.objective == "quality" and "objective" not in b.description
+
+
+def test_building_a_large_simulation_compiles_what_its_run_uses(monkeypatch):
+    """Warm-up is outside the timings at every size: the planner's kernel and the spatial
+    index are loaded when the simulation is built, before ``run`` starts its clock."""
+    import mgc.solvers.greedy as greedy
+    from mgc.sim import _pairs
+
+    monkeypatch.setattr(_pairs, "_COMPILED", None)
+    monkeypatch.setattr(greedy, "_COMPILED", None)
+    Simulation(tiny(robots=2, targets=12))
+    assert _pairs._COMPILED is None  # small: dense distances, nothing to compile
+    sim = Simulation(tiny(robots=200, targets=400, rounds=1, world=60.0))
+    assert _pairs._COMPILED is not None and greedy._kernel_loaded()
+    calls = []
+    monkeypatch.setattr(_pairs, "prepare", lambda: calls.append(1))
+    monkeypatch.setattr(greedy, "_warm_up", lambda: calls.append(2))
+    assert sim.run().summary["mean_tracked"] > 0 and calls == []

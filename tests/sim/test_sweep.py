@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-from mgc.errors import InvalidArgumentError
+from mgc.errors import FormatError, InvalidArgumentError
 from mgc.sim import sweep as sw
 from mgc.studies import Store
 from mgc.testing.processes import kill_when
@@ -58,7 +58,7 @@ def test_toml_and_json_files(tmp_path):
     a, b = sw.Sweep.from_file(tmp_path / "a.toml"), sw.Sweep.from_file(tmp_path / "a.json")
     assert a.to_dict() == b.to_dict()
     (tmp_path / "bad.toml").write_text("trials = \n")
-    with pytest.raises(InvalidArgumentError, match="bad.toml: not valid TOML"):
+    with pytest.raises(FormatError, match="bad.toml: not valid TOML"):
         sw.Sweep.from_file(tmp_path / "bad.toml")
     with pytest.raises(InvalidArgumentError, match=".toml or .json"):
         sw.Sweep.from_file(tmp_path / "a.yaml")
@@ -178,3 +178,112 @@ def test_sigkill_midway_then_resume_recomputes_nothing(tmp_path):
         stored = json.loads(after[job.key][2])
         assert stored["tracked_by_round"] == ref["tracked_by_round"]
         assert stored["mean_quality"] == ref["mean_quality"]
+
+
+def test_a_failed_trial_makes_the_sweep_exit_1_after_writing_what_finished(tmp_path, capsys):
+    """Issue 20: a sweep whose trial failed exited 0."""
+    from mgc.cli import main
+    from mgc.sim.planners import StayPlanner
+    from mgc.sim.registry import Component, register_component, unregister_component
+
+    class Failing(StayPlanner):
+        name = "fails-on-seed-8"
+
+        def plan(self, instance, cands, rng):
+            if self.seed == 8:
+                raise RuntimeError("this planner fails on seed 8")
+            return super().plan(instance, cands, rng)
+
+    def make(seed):
+        planner = Failing()
+        planner.seed = seed
+        return planner
+
+    register_component(Component("planner", "fails-on-seed-8", make))
+    try:
+        cfg = tmp_path / "s.json"
+        cfg.write_text(json.dumps({"trials": 2, "seed": 7, "base": {"rounds": 2, "targets": 5},
+                                   "grid": {"planner": ["stay", "fails-on-seed-8"]}}))
+        out = tmp_path / "rows.csv"
+        assert main(["sweep", str(cfg), "--workers", "0", "--store", "none", "--out", str(out),
+                     "--no-progress"]) == 1
+        text = capsys.readouterr().out
+        assert "1 errors" in text and "this planner fails on seed 8" in text
+        assert len(out.read_text().splitlines()) == 5  # every trial's row, the failed one too
+    finally:
+        unregister_component("planner", "fails-on-seed-8")
+
+
+def test_a_stored_trial_is_checked_against_its_invariants():
+    params = sw.Sweep.from_dict(SMALL).points()[1][1].to_dict()
+    record = sw.simulate_task(params)
+    assert sw.check_trial(params, record) is None
+    assert sw.simulate_task.check is sw.check_trial
+    edits = {"mean_tracked": 1_000_000, "mean_quality": -0.5,
+             "tracked_by_round": [1_000_000] * 3, "quality_by_round": [0.1, -1.0, 0.2],
+             "views_per_target_by_round": [0.5, 1.0, 1.0], "simulated_seconds": 7.0,
+             "mean_altitude": 0.2, "planner_statuses": {"approximate": 2},
+             "reacquired_by_round": [0, 0], "first_round_tracked": record["tracked_by_round"][0]
+             + 1}
+    for key, value in edits.items():
+        problem = sw.check_trial(params, {**record, key: value})
+        assert problem and key.split("_by_round")[0] in problem, key
+    shifted = dict(record, mean_tracked=record["mean_tracked"] + 0.5)
+    assert "not the mean" in sw.check_trial(params, shifted)
+
+
+@pytest.mark.parametrize("data,words", [
+    ({"trials": 1, "grid": {"max_target_speed": [0.5, 0.5, 0.5, 0.5, 0.5]}},
+     "grid.max_target_speed = [0.5, 0.5, 0.5, 0.5, 0.5]: 0.5 is listed 5 times"),
+    ({"trials": 3, "grid": {"robots": [1, 1.0]}}, "grid.robots = [1, 1.0]: 1 is listed 2"),
+    ({"grid": {"robot_motion": ["kinematic", None]}}, "are the same trial"),
+    ({"trials": 10 ** 9}, "trials = 1000000000: needs about 1e+09 trials of work"),
+    ({"trials": 1e9}, "needs about 1e+09 trials of work, more than the 1e+05 allowed"),
+    ({"grid": {"robots": list(range(1, 1001)), "targets": list(range(1000))}},
+     "grid = '1000 x 1000 points'"),
+    ({"grid": {"targets": [10, 10 ** 9]}}, "targets = 1000000000: needs about"),
+    ({"base": {"rounds": 10 ** 8}}, "rounds = 100000000: needs about"),
+    ({"base": {"rounds": 3 * 10 ** 6}}, "entity-steps of work"),
+])
+def test_issue_20_sweep_sizes_and_repeats_are_refused_before_any_work(data, words):
+    import time
+
+    t = time.perf_counter()
+    with pytest.raises(InvalidArgumentError, match=None) as info:
+        sw.Sweep.from_dict(data, source="s.toml")
+    assert words in str(info.value) and str(info.value).startswith("s.toml: ")
+    assert time.perf_counter() - t < 30  # no expansion of the grid
+
+
+def test_force_lifts_the_work_and_count_limits_not_memory():
+    big = {"base": {"rounds": 3 * 10 ** 6}}
+    assert sw.Sweep.from_dict(big, force=True).base["rounds"] == 3 * 10 ** 6
+    with pytest.raises(InvalidArgumentError, match="memory for the jobs and rows"):
+        sw.Sweep.from_dict({"trials": 10 ** 12}, force=True)
+    with pytest.raises(InvalidArgumentError, match="memory"):
+        sw.Sweep.from_dict({"grid": {"targets": [10 ** 9]}}, force=True)
+
+
+def test_issue_20_an_edited_stored_trial_is_recomputed_and_counted(tmp_path, capsys):
+    """An edited sweep row printed 1,000,000 targets tracked (of 2)."""
+    from mgc.cli import main
+
+    cfg = tmp_path / "s.json"
+    cfg.write_text(json.dumps({"trials": 2, "base": {"rounds": 2, "targets": 2}}))
+    store = tmp_path / "s.sqlite"
+    args = ["sweep", str(cfg), "--workers", "0", "--store", str(store), "--json",
+            "--no-progress"]
+    assert main(args) == 0
+    first = json.loads(capsys.readouterr().out)
+    with sqlite3.connect(store) as db:
+        key, record = db.execute("SELECT key, record FROM jobs LIMIT 1").fetchone()
+        edited = dict(json.loads(record), mean_tracked=1_000_000.0)
+        db.execute("UPDATE jobs SET record = ? WHERE key = ?", (json.dumps(edited), key))
+    assert main(args) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["recomputed"] == 1 and again["computed"] == 1 and again["from_store"] == 1
+    for a, b in zip(again["points"], first["points"]):  # the edit is not shown
+        assert {k: v for k, v in a.items() if "seconds" not in k} == \
+            {k: v for k, v in b.items() if "seconds" not in k}
+    assert main(args[:-2] + ["--no-progress"]) == 0
+    assert "2 trials: 0 computed, 2 from the store" in capsys.readouterr().out
