@@ -39,6 +39,7 @@ import numpy as np
 from mgc._csr import concat_ranges, row_of_entries
 from mgc.budget import MAX_BUDGET_BYTES, memory_budget_bytes
 from mgc.errors import InvalidArgumentError, InvalidInstanceError
+from mgc.files import check_depth, check_text
 
 __all__ = [
     "BYTES_PER_CANDIDATE",
@@ -143,7 +144,6 @@ def _check_names(field: str, names: Sequence[Any] | None, count: int) -> tuple[s
 
 def _check_name(field: str, name: Any) -> str:
     """A name must be a string that a file can store (no lone surrogates)."""
-    from mgc.files import check_text
 
     if not isinstance(name, str):
         raise InvalidInstanceError(field, name, "must be a string")
@@ -155,7 +155,6 @@ def _canonical_meta(meta: Mapping[str, Any] | None) -> str:
         meta = {}
     if not isinstance(meta, Mapping):
         raise InvalidInstanceError("meta", meta, "must be a mapping (a JSON object)")
-    from mgc.files import check_depth
 
     check_depth(dict(meta), "meta", start=1)  # nesting and lone surrogates: it must be savable
     try:

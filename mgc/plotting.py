@@ -43,7 +43,8 @@ from typing import Any
 
 from mgc.budget import memory_budget_bytes
 from mgc.errors import InvalidArgumentError
-from mgc.validation import check_positive
+from mgc.files import write_bytes_atomic
+from mgc.validation import check_budget, check_positive
 
 __all__ = [
     "DEFAULT_DPI",
@@ -238,13 +239,11 @@ def figure(path: str | os.PathLike[str] | None = None, *, width: str | float = "
 def save(fig: Any, path: str | os.PathLike[str], *, dpi: float | None = None) -> Path:
     """Write ``fig`` to ``path`` in the format its extension names (atomically,
     deterministically); returns the path. ``dpi`` applies to raster formats."""
-    from mgc.files import write_bytes_atomic
 
     fmt = figure_format(path)
     if dpi is not None:
         check_dpi(dpi)
     if fmt == "png":  # the pixels of this figure, before any is drawn
-        from mgc.validation import check_budget
 
         width, height = (float(v) * (dpi or DEFAULT_DPI) for v in fig.get_size_inches())
         if max(width, height) > MAX_PIXELS_PER_SIDE:

@@ -58,6 +58,7 @@ import numpy as np
 
 from mgc import tolerances
 from mgc.errors import FormatError
+from mgc.files import read_document, write_text_atomic
 
 __all__ = ["Status", "Result", "OPTIMALITY_TOLERANCE", "RESULT_FORMAT", "RESULT_VERSION",
            "READABLE_VERSIONS",
@@ -368,14 +369,12 @@ class Result:
 
 def save_result(result: Result, path: str | os.PathLike[str]) -> None:
     """Write ``result`` as an ``mgc-result`` file (atomic; gzip if the name ends in ``.gz``)."""
-    from mgc.files import write_text_atomic
 
     write_text_atomic(path, json.dumps(result.to_dict(), indent=1, allow_nan=False) + "\n")
 
 
 def load_result(path: str | os.PathLike[str]) -> Result:
     """Read an ``mgc-result`` file written by :func:`save_result` or ``mgc solve -o``."""
-    from mgc.files import read_document
 
     doc, _ = read_document(path, RESULT_FORMAT)
     return Result.from_dict(doc, source=str(path))

@@ -77,8 +77,14 @@ from typing import Any
 from mgc import tolerances
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
+from mgc.objective import dual_bound, evaluate
 from mgc.result import (OPTIMALITY_TOLERANCE, Result, Status, derived_problems, relative_gap,
                         status_problems)
+from mgc.solvers.brute_force import brute_force
+from mgc.solvers.greedy import greedy
+from mgc.solvers.ilp import ilp
+from mgc.solvers.lp import lp as solve_lp
+from mgc.solvers.registry import method_info
 from mgc.validation import check_bool, check_float, check_int, check_time_limit
 
 __all__ = ["Check", "Report", "verify", "DEFAULT_TOLERANCE", "DEFAULT_ENUMERATE_LIMIT",
@@ -211,9 +217,6 @@ class _Proofs:
         return True
 
     def _greedy(self) -> None:
-        from mgc.objective import dual_bound
-        from mgc.solvers.greedy import greedy
-
         g = greedy(self.instance)
         self.feasible.append((g.objective, "greedy recomputed"))
         if g.certificate is not None:
@@ -222,16 +225,12 @@ class _Proofs:
         self.bounds.append((g.bound, f"greedy recomputed ({g.stats.get('bound_from', '')})"))
 
     def _lp(self) -> None:
-        from mgc.objective import dual_bound
-        from mgc.solvers.lp import lp as solve_lp
-
         relax = solve_lp(self.instance)
         if relax.certificate is not None:
             self.bounds.append((dual_bound(self.instance, relax.certificate),
                                 "the LP re-solved: B(duals)"))
 
     def _enumerate(self) -> None:
-        from mgc.solvers.brute_force import brute_force
 
         r = brute_force(self.instance, max_assignments=self.n_assign)
         self.optimum = r.objective
@@ -240,7 +239,6 @@ class _Proofs:
         self.feasible.append((r.objective, source))
 
     def _resolve(self) -> None:
-        from mgc.solvers.ilp import ilp
 
         used = self.result.stats.get("formulation") if self.result.stats else None
         other = "assignment" if used == "threshold" else "threshold"
@@ -265,7 +263,6 @@ class _Proofs:
 
 def _kind(method: str) -> str | None:
     """The registry kind of ``method`` (None when it is not a known method)."""
-    from mgc.solvers.registry import method_info
 
     try:
         return method_info(method).kind
@@ -330,7 +327,6 @@ def verify(instance: Instance, result: Result, *, tol: float = DEFAULT_TOLERANCE
     for name, flag in (("lp", lp), ("resolve", resolve), ("strict", strict)):
         check_bool(name, flag)
     resolve_time_limit = check_time_limit(resolve_time_limit, field="resolve_time_limit")
-    from mgc.objective import dual_bound, evaluate
 
     checks: list[Check] = []
 

@@ -28,7 +28,7 @@ def _options(pairs: list[str]) -> dict:
 
 def _network(args: argparse.Namespace, instance, options: dict):
     from mgc.errors import InvalidArgumentError
-    from mgc.network import comm_network
+    from mgc.importing.networks import comm_network
     from mgc.solvers import method_info
     from mgc.solvers.decentralised import GRAPH_METHODS
 

@@ -18,8 +18,9 @@ import importlib
 from dataclasses import dataclass
 from typing import Any, Callable
 
+from mgc.errors import InvalidArgumentError
 from mgc.params import SENSING_QUALITIES, Param, option_help
-from mgc.scenes.options import COVERAGE_PARAMS, M, MOTION_PARAMS, POSITION_PARAMS
+from mgc.scenes.options import COVERAGE_PARAMS, MOTION_PARAMS, POSITION_PARAMS, M
 
 __all__ = ["Param", "Kind", "KINDS", "kinds", "get_kind", "generate", "option_help",
            "SENSING_QUALITIES", "POSITION_PARAMS"]
@@ -124,8 +125,6 @@ def get_kind(kind: str) -> Kind:
     try:
         return KINDS[kind]
     except (KeyError, TypeError):
-        from mgc.errors import InvalidArgumentError
-
         raise InvalidArgumentError(
             "kind", kind, f"unknown generator kind; known: {', '.join(KINDS)}") from None
 
@@ -139,14 +138,12 @@ def generate(kind: str, *, seed: Any = None, **params: Any) -> Any:
     known = {p.name for p in spec.params} | {"name"}
     for key in params:
         if key not in known:
-            from mgc.errors import InvalidArgumentError
 
             raise InvalidArgumentError(
                 key, params[key],
                 f"not a parameter of {kind!r} (its parameters: {', '.join(p.name for p in spec.params)})")
     missing = [p.name for p in spec.params if p.required and p.name not in params]
     if missing:
-        from mgc.errors import InvalidArgumentError
 
         raise InvalidArgumentError(missing[0], None, f"required by generator {kind!r}")
     return spec.function(**params, rng=seed)

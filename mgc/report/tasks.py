@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import mgc
 from mgc.studies import tasks as _base
 
 __all__ = ["solve", "warm", "WARMED"]
@@ -24,7 +25,6 @@ def warm(method: str, options: dict[str, Any]) -> None:
     """Run ``method`` (with ``options``) once on a tiny instance in this process."""
     if method in WARMED:
         return
-    import mgc
 
     tiny = mgc.Instance.from_covers([[{0: 1.5}, {1: 1.0}], [{0: 1.0}, {2: 0.5}]], n_targets=3)
     try:

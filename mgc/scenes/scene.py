@@ -22,6 +22,7 @@ import numpy as np
 
 from mgc.errors import InvalidArgumentError
 from mgc.instance import check_fits
+from mgc.motion.graph import along, grid_paths, heading
 from mgc.motion.primitives import planar, straight_paths
 from mgc.recipes import resolve_rng
 from mgc.scenes.footprints import refuse_too_many_pairs
@@ -140,7 +141,6 @@ def assemble(side: float, rxy: np.ndarray, z0: np.ndarray, txy: np.ndarray,
     if motion == "graph":
         # networkx loads only for graph paths: importing it costs 0.16-0.5 s (measured with
         # python -X importtime on this machine), more than the rest of a scene.
-        from mgc.motion.graph import along, grid_paths, heading
 
         polylines, names_per_robot, rxy = grid_paths(side, step, rxy, per_level, opts["horizon"],
                                                      opts["obstacles"], gen, origin)

@@ -22,13 +22,19 @@ from dataclasses import dataclass
 from typing import Any
 
 from mgc import tolerances
-from mgc.errors import InvalidArgumentError, SolverError
+from mgc.errors import InvalidArgumentError, MGCError, SolverError
 from mgc.instance import Instance
-from mgc.search.levels import QUALITY_MODELS, Levels, instance_to_levels, level_sizes, levels_to_instance, size_key
+from mgc.io import from_document
+from mgc.search.anneal import anneal
+from mgc.search.exact import check_exact_objective, exact_worst_instance
+from mgc.search.hypothesis_search import hypothesis_search
+from mgc.search.levels import (QUALITY_MODELS, Levels, instance_to_levels, level_sizes,
+                               levels_to_instance, size_key)
 from mgc.search.objective import Objective, parse_objective
-from mgc.search.verification import RATIO_TOL, Budget, Evaluator, Verified, known_values, verify_ratio
 from mgc.search.report import SearchReport
 from mgc.search.shrinking import shrink
+from mgc.search.verification import (RATIO_TOL, Budget, Evaluator, Verified, known_values,
+                                     verify_ratio)
 from mgc.validation import check_choice, check_int, check_positive, check_probability
 
 __all__ = ["search", "search_task", "STRATEGIES", "DEFAULT_SOLVES", "DEFAULT_EXACT_SOLVES"]
@@ -82,7 +88,6 @@ def _spec(k, m, n, *, objective, quality, levels, density, solves, seconds, stra
         seconds = check_positive("seconds", seconds)
     obj = parse_objective(objective, solvers)
     if exact:
-        from mgc.search.exact import check_exact_objective
 
         check_exact_objective(obj)
         if solvers:
@@ -130,8 +135,6 @@ def _progress_callback(progress, total: int | None, desc: str):
 # ---------------------------------------------------------------------- step 2 (sampling)
 def _run_strategies(spec: _Spec, solvers, tick, hypothesis_targeted: bool, ev: Evaluator):
     """Each strategy with its share of the budget: ``{name: (levels, ratio, extra)}``."""
-    from mgc.search.anneal import anneal
-    from mgc.search.hypothesis_search import hypothesis_search
 
     strategies = ("anneal", "hypothesis") if spec.strategy == "both" else (spec.strategy,)
     found: dict[str, tuple[Levels | None, float, dict[str, Any]]] = {}
@@ -260,7 +263,6 @@ def _empty_report(spec: _Spec, by_strategy: dict[str, dict[str, Any]], ev: Evalu
 
 # ---------------------------------------------------------------------- step 2 (exact)
 def _exact(spec: _Spec, tick, shrink_result: bool, max_structures: int | None) -> SearchReport:
-    from mgc.search.exact import exact_worst_instance
 
     t0 = time.perf_counter()
     ev = Evaluator(spec.objective, 1.0, None)
@@ -391,10 +393,6 @@ def check_search(params: Mapping[str, Any], record: Mapping[str, Any], certifica
     small instances, brute force). What no check can prove cheaply -- an exact search's
     infimum and its proof by exhaustion -- is taken only from an authentic row.
     """
-    from mgc.errors import MGCError
-    from mgc.io import from_document
-    from mgc.search.verification import RATIO_TOL, verify_ratio
-
     sizes = [params.get("k"), params.get("m"), params.get("n")]
     if list(record.get("sizes") or []) != sizes:
         return f"the record is of sizes {record.get('sizes')!r}, the job of {sizes!r}"

@@ -23,6 +23,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from mgc.errors import InvalidArgumentError
+from mgc.solvers import method_info, methods
 
 __all__ = ["Objective", "parse_objective", "default_objectives", "guarantee", "is_relaxation"]
 
@@ -34,7 +35,6 @@ def guarantee(method: str, n_robots: int) -> tuple[float, str] | None:
     Read from the method registry (:attr:`mgc.solvers.Method.guarantee`), the one place a
     method's guarantee is stated: a value below it is a solver bug.
     """
-    from mgc.solvers import method_info, methods
 
     if method not in methods():
         return None
@@ -73,7 +73,6 @@ class Objective:
 
 def is_relaxation(method: str) -> bool:
     """True for a registered relaxation (its value is a bound: the ratio is OPT / method)."""
-    from mgc.solvers import method_info, methods
 
     return method in methods() and method_info(method).kind == "relaxation"
 
@@ -83,8 +82,6 @@ def parse_objective(text: str, solvers: Mapping[str, Callable] | None = None) ->
 
     ``solvers`` are extra named methods (``f(instance) -> Result``), e.g. for tests.
     """
-    from mgc.solvers import methods
-
     if not isinstance(text, str) or not text.strip():
         raise InvalidArgumentError("objective", text, "must be like 'greedy/opt' or 'opt/lp'")
     extra = dict(solvers or {})
@@ -114,8 +111,6 @@ def parse_objective(text: str, solvers: Mapping[str, Callable] | None = None) ->
 
 def default_objectives() -> list[str]:
     """Every registered method against the oracle: ``METHOD/opt`` or ``opt/METHOD``."""
-    from mgc.solvers import methods
-
     out = []
     for m in methods():
         if m == "brute-force":

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mgc.instance import Instance
+from mgc.io import to_document
 from mgc.search.levels import instance_sizes
 
 __all__ = ["SearchReport"]
@@ -44,7 +45,6 @@ class SearchReport:
     exact: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        from mgc.io import to_document
 
         return {
             "sizes": list(self.sizes), "objective": self.objective, "quality": self.quality,

@@ -15,6 +15,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
+import mgc
 from mgc import tolerances
 from mgc.errors import SolverError
 from mgc.instance import Instance
@@ -40,7 +41,6 @@ def oracle(instance: Instance, *, method: str | None = None) -> tuple[float, str
 
     Raises :class:`mgc.errors.SolverError` when the exact method does not prove optimality.
     """
-    import mgc
 
     if method is None:
         method = "brute-force" if _assignments(instance) <= BRUTE_FORCE_LIMIT else "ilp"
@@ -76,7 +76,6 @@ class Verified:
 
 
 def _checked_bound(instance: Instance, term: str, result) -> float:
-    import mgc
 
     if result.bound is None:
         raise SolverError(f"{term} gave no bound: {result.message}")
@@ -97,7 +96,6 @@ def verify_ratio(instance: Instance, objective: Objective | str,
     relaxation's bound must agree with its dual certificate. Raises
     :class:`mgc.errors.SolverError` when any check fails.
     """
-    import mgc
 
     if isinstance(objective, str):
         objective = parse_objective(objective, solvers)
@@ -136,7 +134,6 @@ def verify_ratio(instance: Instance, objective: Objective | str,
 
 def known_values(instance: Instance) -> dict[str, float]:
     """``{"greedy", "lp"}`` of ``instance``: greedy's objective and the LP bound (certified)."""
-    import mgc
 
     greedy = mgc.solve(instance, method="greedy")
     lp = mgc.solve(instance, method="lp")
@@ -162,7 +159,6 @@ class Evaluator:
         self.hits = 0
 
     def value(self, term: str, inst: Instance, opt: float | None) -> float | None:
-        import mgc
 
         if term == "opt":
             return opt

@@ -26,6 +26,10 @@ from typing import Any
 
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
+from mgc.io import to_document
+from mgc.search.driver import search
+from mgc.search.exact import EXACT_METHODS
+from mgc.search.objective import is_relaxation, parse_objective
 
 __all__ = ["WorstRow", "worst_table", "DEFAULT_METHODS", "objective_of", "format_rows",
            "render_table"]
@@ -37,7 +41,6 @@ DEFAULT_METHODS = ("greedy", "lazy-greedy", "local-search", "non-oblivious-local
 
 def objective_of(method: str) -> str:
     """``"opt/lp"`` for the LP relaxations, ``"METHOD/opt"`` otherwise."""
-    from mgc.search.objective import is_relaxation
 
     return f"opt/{method}" if is_relaxation(method) else f"{method}/opt"
 
@@ -63,7 +66,6 @@ class WorstRow:
     violation: str | None
 
     def to_dict(self) -> dict[str, Any]:
-        from mgc.io import to_document
 
         return {"sizes": list(self.sizes), "method": self.method, "objective": self.objective,
                 "levels": self.levels, "ratio": self.ratio, "infimum": self.infimum,
@@ -90,9 +92,6 @@ def worst_table(sizes: Sequence[tuple[int, int, int]], methods: Sequence[str] = 
     that fails (a solver error, the machine out of memory; not bad arguments) is added to it
     as one line and the other cells go on; without one the error is raised.
     """
-    from mgc.search.driver import search
-    from mgc.search.exact import EXACT_METHODS
-    from mgc.search.objective import parse_objective
 
     for method in methods:
         if method not in EXACT_METHODS:

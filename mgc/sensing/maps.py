@@ -19,11 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
+from mgc import plotting
 from mgc.errors import InvalidArgumentError
-from mgc.sensing.backprojection import (DEFAULT_YAW_SAMPLES, max_region_areas,
-                                        target_regions)
-from mgc.sensing.camera import (DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera, Pose,
-                                Uncertainty)
+from mgc.sensing.backprojection import DEFAULT_YAW_SAMPLES, max_region_areas, target_regions
+from mgc.sensing.camera import DEFAULT_CAMERA, SECTION_VII_UNCERTAINTY, Camera, Pose, Uncertainty
 from mgc.sensing.footprint import footprint_vertices, in_view
 
 __all__ = ["SensingMap", "uncertainty_map", "plot_uncertainty_map", "MAP_STATISTICS"]
@@ -120,7 +119,6 @@ def plot_uncertainty_map(smap: SensingMap, path: str | Path, *, dpi: float | Non
                          ) -> Path:
     """Draw ``smap`` (colour bar in m^2, axes in metres) to ``path``; the format comes from the
     extension (:mod:`mgc.plotting`: ``.png``, ``.pdf``, ``.svg``, ...; ``dpi`` for raster)."""
-    from mgc import plotting
 
     plotting.check_path(path, dpi=dpi)
     data = np.ma.masked_where(~smap.in_view, smap.area)

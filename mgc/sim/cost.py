@@ -38,6 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from mgc.instance import memory_budget_bytes
+from mgc.sim import registry
 from mgc.validation import check_budget
 
 __all__ = ["Cost", "estimate", "check", "WORK_LIMIT", "SIZE_PARAMETERS", "BASE_BYTES"]
@@ -105,7 +106,6 @@ def _estimate(values: dict[str, Any], config: Any, parts: Any, record: bool,
 
 def _culprit(config: Any, parts: Any, record: bool, trace: bool, what: str) -> str:
     """The size parameter whose default shrinks ``what`` of the estimate most."""
-    from mgc.sim import registry
 
     values = {name: getattr(config, name) for name in SIZE_PARAMETERS}
     best, name = math.inf, SIZE_PARAMETERS[0]

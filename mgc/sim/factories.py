@@ -10,9 +10,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from mgc.errors import InvalidArgumentError
 from mgc.motion.primitives import AltitudeSteps, Grid4, Primitives, Radial
 from mgc.sensing.camera import Camera
-from mgc.errors import InvalidArgumentError
 from mgc.sim.communication import Range
 from mgc.sim.estimators import KalmanCV, MovingAverage, PerRobot
 from mgc.sim.metrics import Metrics
@@ -22,6 +22,7 @@ from mgc.sim.robots import AccelerationLimited
 from mgc.sim.sensors import BackprojectionNoise, CameraSensor, DiscSensor
 from mgc.sim.targets import ConstantVelocity, CorrelatedRandomWalk, PaperMotion
 from mgc.sim.world import World
+from mgc.solvers.decentralised import METHOD_NAMES
 
 __all__ = ["square_world", "paper_motion", "constant_velocity", "random_walk", "radial",
            "grid4", "acceleration_limited", "disc_sensor", "camera_sensor", "moving_average",
@@ -98,7 +99,6 @@ def solver_planner(planner: str, time_limit: float | None, comm_rounds: int | No
     (its robots on their own tracks with a per-robot estimator)."""
     # The decentralised method names load with the solvers (0.3-0.6 s, -X importtime),
     # which a trial's planner loads anyway.
-    from mgc.solvers.decentralised import METHOD_NAMES
 
     if planner in METHOD_NAMES:
         return DecentralisedPlanner(planner, rounds=comm_rounds, workers=planner_workers)

@@ -45,10 +45,12 @@ from typing import Any
 
 import numpy as np
 
+import mgc.solvers
 from mgc._moved import moved
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.motion.primitives import Primitives
+from mgc.network import Network as Graph
 from mgc.objective import evaluate
 from mgc.sim import registry
 from mgc.sim.beliefs import Belief
@@ -58,6 +60,8 @@ from mgc.sim.objectives import Objective
 from mgc.sim.robots import Candidates, RobotMotion, RobotState
 from mgc.sim.sensors import Sensor
 from mgc.sim.world import World
+from mgc.solvers import decentralised
+from mgc.studies.executors import local_executor
 from mgc.validation import check_int, check_time_limit
 
 __all__ = ["Plan", "Round", "Planner", "SolverPlanner", "DecentralisedPlanner", "RandomPlanner",
@@ -179,7 +183,6 @@ class SolverPlanner(Planner):
                  options: dict[str, Any] | None = None) -> None:
         # The solvers load with their planner: importing mgc.solvers costs 0.3-0.6 s
         # (python -X importtime), which `from mgc.sim import Simulation` need not pay.
-        import mgc.solvers
 
         if method not in mgc.solvers.methods():
             raise InvalidArgumentError("planner", method,
@@ -224,7 +227,6 @@ class DecentralisedPlanner(Planner):
     def __init__(self, method: str = "distributed-greedy", *, rounds: int | None = None,
                  workers: int = 0) -> None:
         # The solvers load with their planner (see SolverPlanner).
-        from mgc.solvers import decentralised
 
         if method not in decentralised.METHOD_NAMES:
             raise InvalidArgumentError("planner", method, "not a decentralised method; known: "
@@ -241,7 +243,6 @@ class DecentralisedPlanner(Planner):
             list(_pool(self.workers).map(abs, range(self.workers)))
 
     def _network(self, network: Network):
-        from mgc.network import Network as Graph
 
         k = network.k
         if network.complete:
@@ -373,7 +374,6 @@ def _pool(workers: int):
     """A local process pool of ``workers`` processes, made once per process and reused."""
     if workers not in _POOLS:
         # Deferred: the study executors (and the pool) are needed only with workers.
-        from mgc.studies.executors import local_executor
 
         _POOLS[workers] = local_executor(workers)
         atexit.register(_POOLS[workers].shutdown, wait=False, cancel_futures=True)

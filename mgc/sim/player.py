@@ -25,6 +25,9 @@ from typing import Any
 import numpy as np
 
 from mgc.errors import InvalidArgumentError
+from mgc.files import write_bytes_atomic
+from mgc.plotting import color
+from mgc.sim.plots import STATE_NAMES, STYLE, TRAIL_SECONDS, target_states
 
 __all__ = ["write_player", "player_data", "player_bytes", "MAX_PLAYER_BYTES", "CANVAS_PX",
            "MARGIN_PX"]
@@ -53,8 +56,6 @@ def _mm(a: np.ndarray) -> list[int]:
 
 def player_data(result: Any, *, speed: float = 4.0) -> dict[str, Any]:
     """The JSON the page embeds (module docstring); lengths in millimetres."""
-    from mgc.plotting import color
-    from mgc.sim.plots import STATE_NAMES, STYLE, TRAIL_SECONDS, target_states
 
     cfg = result.config
     steps, k = result.robot_paths.shape[:2]
@@ -86,7 +87,6 @@ def write_player(result: Any, path: str | os.PathLike[str], *, speed: float = 4.
     """Write the player page of ``result`` (run with ``record_paths=True``) to ``path``,
     atomically; ``speed`` simulated seconds per second when it plays. A page larger than
     :data:`MAX_PLAYER_BYTES` is refused before it is built."""
-    from mgc.files import write_bytes_atomic
 
     steps, k = result.robot_paths.shape[:2]
     corners = 0 if result.footprints is None else result.footprints.shape[2]

@@ -31,7 +31,8 @@ from typing import Any
 import numpy as np
 
 from mgc.errors import InvalidArgumentError
-from mgc.plotting import PALETTE, axis_labels, color, figure, legend
+from mgc.files import write_bytes_atomic
+from mgc.plotting import PALETTE, axis_labels, color, figure, house_style, legend
 
 __all__ = ["plot_trial", "plot_round", "animate", "target_states", "frame_steps",
            "check_animation_path", "STATES", "STATE_NAMES", "TRAIL_SECONDS", "ANIMATION_FORMATS",
@@ -366,15 +367,12 @@ def animate(result: Any, path: str | os.PathLike[str], *, speed: float = 4.0,
         raise InvalidArgumentError("--speed", speed, f"gives {steps.size} frames, more than "
                                    f"the {MAX_FRAMES} an animation may have (raise --speed)")
     if suffix == ".html":
-        from mgc.sim.player import write_player
+        from mgc.sim.player import write_player  # deferred: the player imports this module
 
         return write_player(result, path, speed=speed)
     import tempfile
 
     from matplotlib import animation
-
-    from mgc.files import write_bytes_atomic
-    from mgc.plotting import house_style
 
     cfg = result.config
     p = Path(path)

@@ -43,10 +43,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from mgc import __version__
 from mgc.errors import InvalidArgumentError
 from mgc.files import read_config
-from mgc.sim.config import SimulationConfig
 from mgc.instance import memory_budget_bytes
+from mgc.sim import cost, registry
+from mgc.sim.config import SimulationConfig
+from mgc.sim.simulation import simulate
+from mgc.studies.jobs import Job
+from mgc.studies.runner import run_jobs
 from mgc.validation import check_budget, check_distinct, check_int
 
 __all__ = ["Sweep", "read_parameters", "simulator_version", "simulate_task", "check_trial",
@@ -91,7 +96,6 @@ def simulator_version() -> str:
     """``"<mgc version>+sim.<16 hex digits>"``: the SHA-256 of the ``mgc/sim`` and
     ``mgc/motion`` sources (the simulator's; not :mod:`mgc.sim.study`, the analysis drawn
     from the trials)."""
-    from mgc import __version__
 
     h = hashlib.sha256()
     folder = Path(__file__).resolve().parent
@@ -111,7 +115,6 @@ def simulate_task(params: Mapping[str, Any]) -> dict[str, Any]:
     ``<series>_by_round`` lists of :data:`ROUND_SERIES`, and ``planner_statuses`` (how many
     rounds ended with each status).
     """
-    from mgc.sim.simulation import simulate
 
     res = simulate(SimulationConfig.from_dict(params))
     record: dict[str, Any] = dict(res.summary)
@@ -261,7 +264,6 @@ class Sweep:
     def _check(self, points: Sequence[tuple[dict[str, Any], SimulationConfig]],
                force: bool) -> None:
         """Refuse repeated points and sizes beyond the limits (module docstring)."""
-        from mgc.sim import cost
 
         keys = list(self.grid)
         seen: dict[str, dict[str, Any]] = {}
@@ -327,7 +329,6 @@ class Sweep:
 def _canonical(cfg: SimulationConfig) -> str:
     """The trial ``cfg`` describes, seed aside, as text: its parameters with every role's
     component resolved (``robot_motion = None`` is ``"kinematic"`` without ``max_accel``)."""
-    from mgc.sim import registry
 
     values = cfg.values()
     d = {**cfg.to_dict(), "seed": None}
@@ -341,7 +342,6 @@ def _canonical(cfg: SimulationConfig) -> str:
 def trial_jobs(points: Sequence[tuple[dict[str, Any], SimulationConfig]]) -> list:
     """One ``"simulate"`` :class:`~mgc.studies.Job` per trial, keyed by its full
     configuration and :func:`simulator_version`."""
-    from mgc.studies.jobs import Job
 
     version = simulator_version()
     return [Job("simulate", cfg.to_dict(), labels=labels, version=version)
@@ -391,7 +391,6 @@ def run_sweep(sweep: Sweep, *, store: Any, workers: int | None = None,
     """Run every trial of ``sweep`` through :func:`mgc.studies.run_jobs` (local processes by
     default, a Dask ``scheduler``, or in-process with ``workers=0``), answering finished
     trials from ``store``."""
-    from mgc.studies.runner import run_jobs
 
     jobs = trial_jobs(sweep.points())
     report = run_jobs(jobs, store=store, workers=workers, scheduler=scheduler,

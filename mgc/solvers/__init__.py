@@ -27,6 +27,7 @@ import numpy as np
 
 from mgc.errors import InvalidArgumentError, SolverError
 from mgc.instance import Instance
+from mgc.objective import evaluate
 from mgc.result import HAS_ASSIGNMENT, Result, Status, settle_status
 from mgc.solvers.registry import (Guarantee, Method, is_builtin, method_info, methods,
                                   register_method, resolve_method, unregister_method)
@@ -38,7 +39,6 @@ __all__ = ["solve", "methods", "method_info", "register_method", "unregister_met
 
 def _as_result(instance: Instance, record: Method, out: Any) -> Result:
     """A third-party method's answer as a checked :class:`Result` (objective recomputed)."""
-    from mgc.objective import evaluate
 
     if isinstance(out, Result):
         if out.assignment is None:

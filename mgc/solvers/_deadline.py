@@ -33,6 +33,9 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from mgc.errors import SolverError
+from mgc.solvers._worker import read_message, write_message
+
 __all__ = ["GRACE", "abandon", "abandoned_threads", "run_in_child", "prepare_child", "use_child",
            "Deadline"]
 
@@ -81,9 +84,7 @@ class _Worker:
         import sys
         from pathlib import Path
 
-        import mgc
-
-        root = str(Path(mgc.__file__).resolve().parents[1])
+        root = str(Path(__file__).resolve().parents[2])  # the folder holding the mgc package
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
         self.process = subprocess.Popen(
@@ -96,8 +97,6 @@ class _Worker:
         """Wait up to ``seconds`` (None: until it comes or the worker ends) for the worker's
         ready message (True when it came)."""
         import select
-
-        from mgc.solvers._worker import read_message
 
         if not self.ready:
             stdout = self.process.stdout
@@ -171,9 +170,6 @@ def run_in_child(function: Callable[..., Any], args: tuple, kwargs: dict[str, An
     ``function`` must be a module-level function (it is named, not pickled, in the request).
     """
     import select
-
-    from mgc.errors import SolverError
-    from mgc.solvers._worker import read_message, write_message
 
     end = None if seconds is None else time.monotonic() + max(0.0, seconds) + GRACE
 

@@ -10,6 +10,10 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from mgc.solvers._deadline import prepare_child, use_child
+from mgc.solvers.greedy import prepare
+from mgc.solvers.highs import load_highspy
+
 __all__ = ["greedy_kernel", "highs", "cvxpy", "combine"]
 
 Prepare = Callable[[Any, dict[str, Any]], None]
@@ -17,14 +21,12 @@ Prepare = Callable[[Any, dict[str, Any]], None]
 
 def greedy_kernel(instance: Any, options: dict[str, Any]) -> None:
     """Load the numba kernel of greedy when greedy will run it on ``instance``."""
-    from mgc.solvers.greedy import prepare
 
     prepare(instance, {"engine": options.get("engine", "auto")})
 
 
 def highs(instance: Any, options: dict[str, Any]) -> None:
     """Import highspy (and silence its banner)."""
-    from mgc.solvers.highs import load_highspy
 
     load_highspy()
 
@@ -32,7 +34,6 @@ def highs(instance: Any, options: dict[str, Any]) -> None:
 def cvxpy(instance: Any, options: dict[str, Any]) -> None:
     """Start the worker process a cvxpy solve runs in (it imports cvxpy), or import cvxpy
     here when the solve runs here (:func:`mgc.solvers._deadline.use_child`)."""
-    from mgc.solvers._deadline import prepare_child, use_child
 
     if use_child(options.get("time_limit")):
         prepare_child()

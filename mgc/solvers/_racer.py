@@ -85,6 +85,7 @@ def solve_plain(instance, time_limit, options) -> dict:
     """Plain HiGHS on the plain assignment model of ``instance`` (what a child runs)."""
     import numpy as np
 
+    # Deferred: imported by main() after stdout is redirected (a forked child looks them up).
     from mgc.solvers.formulation import build
     from mgc.solvers.highs import solve_highs
 
@@ -104,6 +105,7 @@ def main() -> int:  # pragma: no cover - runs in the server process
     answers = os.fdopen(os.dup(1), "wb")
     devnull = os.open(os.devnull, os.O_WRONLY)
     os.dup2(devnull, 1)
+    # Deferred: after stdout goes to /dev/null, so nothing an import prints reaches the answers.
     from mgc.solvers.highs import load_highspy
 
     import mgc.solvers.formulation  # noqa: F401 - imported once, before any fork

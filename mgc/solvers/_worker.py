@@ -16,6 +16,8 @@ import pickle
 import struct
 import sys
 
+from mgc._process import die_with_parent
+
 _HEADER = struct.Struct("<Q")
 
 
@@ -39,8 +41,6 @@ def write_message(stream, message: object) -> None:
 
 def main() -> int:  # pragma: no cover - runs in the worker process
     import signal
-
-    from mgc.studies.executors import die_with_parent
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the parent, which kills us
     die_with_parent()  # and a parent killed outright takes us with it

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from mgc.errors import InvalidArgumentError, SolverError
+from mgc.solvers._deadline import run_in_child, use_child
 from mgc.solvers.formulation import Formulation
 from mgc.solvers.highs import DEFAULT_MIP_OPTIONS, BackendAnswer, load_highspy, mip_bound
 
@@ -51,7 +52,6 @@ def solve_cvxpy(
     does not return to Python before it is done), else here
     (:func:`mgc.solvers._deadline.use_child`).
     """
-    from mgc.solvers._deadline import run_in_child, use_child
 
     if not use_child(time_limit):
         return _solve_here(form, integer=integer, solver=solver, options=options)

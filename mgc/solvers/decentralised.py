@@ -145,6 +145,7 @@ from typing import Any
 
 import numpy as np
 
+import mgc.network as network
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.objective import coverage, dual_bound, evaluate, gain_errors, gain_terms
@@ -160,7 +161,6 @@ def _network():
     """The module :mod:`mgc.network`. Deferred: it imports networkx (0.35-0.75 s measured
     with ``-X importtime``), which every solve of every method would pay, because the registry
     imports this module to read its records."""
-    import mgc.network as network
 
     return network
 

@@ -19,7 +19,9 @@ from typing import Any
 import numpy as np
 
 from mgc.errors import InvalidArgumentError, SolverError
+from mgc.files import silenced
 from mgc.objective import UNIT_ROUNDOFF
+from mgc.solvers._deadline import GRACE, Deadline, abandon
 from mgc.solvers.formulation import Formulation
 
 __all__ = ["load_highspy", "check_options", "run_interruptible", "BackendAnswer", "solve_highs",
@@ -89,7 +91,6 @@ def load_highspy():
     except ImportError as exc:  # pragma: no cover - it is a dependency
         raise SolverError(f"highspy is not installed: {exc}") from None
     if not _BANNER_SILENCED:
-        from mgc.files import silenced
 
         with silenced(1):
             highspy.Highs()
@@ -184,7 +185,6 @@ def run_interruptible(h: Any, seconds: float | None = None) -> tuple[bool, Any]:
     Without ``seconds`` and outside such a block, off the main thread (Dask worker threads)
     it is plain ``h.run()``.
     """
-    from mgc.solvers._deadline import GRACE, abandon
 
     main = threading.current_thread() is threading.main_thread()
     cancel = getattr(_CANCEL, "event", None)
@@ -256,7 +256,6 @@ def solve_highs(
     late it stops, so its incumbent and bound are kept (for a caller that can kill the
     whole solve itself: the racer's process of :mod:`mgc.solvers.portfolio`).
     """
-    from mgc.solvers._deadline import Deadline
 
     highspy = load_highspy()
     deadline = Deadline(time_limit)

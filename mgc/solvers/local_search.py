@@ -69,13 +69,16 @@ from typing import Any, Literal, get_args
 import numpy as np
 
 from mgc import tolerances
+from mgc._csr import concat_ranges, row_positions
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
-from mgc._csr import concat_ranges, row_positions
 from mgc.objective import coverage, dual_bound, evaluate
 from mgc.result import Result, Status
+from mgc.solvers import _prepare
 from mgc.solvers._progress import Progress
+from mgc.solvers.greedy import greedy
 from mgc.solvers.registry import Guarantee, Method, half, one_minus_inv_e
+from mgc.solvers.rounding import lp_round
 from mgc.validation import check_bool, check_choice, check_int
 
 __all__ = ["local_search", "non_oblivious_local_search", "fw_weights", "potential",
@@ -154,11 +157,9 @@ def _start(instance: Instance, start: Any) -> tuple[np.ndarray, Result | None, s
     """The start assignment, the Result that produced it (if a method did), and its label."""
     if isinstance(start, str):
         if start == "greedy":
-            from mgc.solvers.greedy import greedy
 
             r = greedy(instance)
         elif start == "lp-round":
-            from mgc.solvers.rounding import lp_round
 
             r = lp_round(instance)
         else:
@@ -535,7 +536,6 @@ _CHECKS = {"max_passes": _check_passes}
 
 def _prepare_start(instance: Instance, options: dict[str, Any]) -> None:
     """Load what the start method needs (greedy's kernel, or HiGHS for lp-round)."""
-    from mgc.solvers import _prepare
 
     start = options.get("start", "greedy")
     if isinstance(start, str) and start == "greedy":

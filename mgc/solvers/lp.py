@@ -25,9 +25,10 @@ from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.objective import dual_bound
 from mgc.result import Result, Status
+from mgc.solvers._prepare import cvxpy, highs
+from mgc.solvers.cvxpy_backend import solve_cvxpy
 from mgc.solvers.formulation import Formulation, build
 from mgc.solvers.highs import BackendAnswer, solve_highs
-from mgc.solvers._prepare import cvxpy, highs
 from mgc.solvers.registry import Guarantee, Method, lp_factor
 
 __all__ = ["lp", "lp_cvxpy", "relaxation", "lp_certificate", "choose_lp_options", "setup_seconds",
@@ -40,7 +41,6 @@ def backend(name: str):
     if name == "highs":
         return solve_highs
     if name == "cvxpy":
-        from mgc.solvers.cvxpy_backend import solve_cvxpy
 
         return solve_cvxpy
     raise InvalidArgumentError("backend", name, "must be one of highs, cvxpy")

@@ -337,7 +337,7 @@ _PLUGINS: dict[str, Any] | None = None   # entry point name -> entry point, then
 def _builtin() -> dict[str, Method]:
     global _BUILTIN
     if _BUILTIN is None:
-        import mgc.solvers as package
+        import mgc.solvers as package  # deferred: the package imports this registry
 
         found: dict[str, Method] = {}
         infos = sorted(pkgutil.iter_modules(package.__path__),

@@ -74,12 +74,15 @@ from typing import Any
 
 import numpy as np
 
-from mgc.instance import Instance
 from mgc._csr import concat_ranges
+from mgc.errors import InvalidArgumentError
+from mgc.instance import Instance
 from mgc.objective import evaluate
 from mgc.result import Result, Status
-from mgc.solvers.highs import check_options
+from mgc.solvers import lp as lp_module
 from mgc.solvers._prepare import combine, greedy_kernel, highs
+from mgc.solvers.greedy import greedy
+from mgc.solvers.highs import check_options
 from mgc.solvers.registry import Guarantee, Method, lp_factor
 
 __all__ = ["lp_round", "round_relaxation", "expected_value", "lp_value", "derandomize", "guarantee_factor",
@@ -188,7 +191,6 @@ def _survival(t: np.ndarray, robot: np.ndarray, p: np.ndarray) -> tuple[np.ndarr
 def _candidate_probabilities(instance: Instance, s: Any) -> np.ndarray:
     p = np.clip(np.asarray(s, dtype=np.float64).ravel(), 0.0, 1.0)
     if p.shape != (instance.n_candidates,):
-        from mgc.errors import InvalidArgumentError
 
         raise InvalidArgumentError("s", p.shape, f"must have {instance.n_candidates} entries")
     sums = np.add.reduceat(p, instance.offsets[:-1])
@@ -308,7 +310,6 @@ def lp_round(instance: Instance, *, time_limit: float | None = None,
 
     Running time: the LP, then O(sum_i deg(i) robots(i) log) for the rounding.
     """
-    from mgc.solvers import lp as lp_module
 
     t0 = time.perf_counter()
     options = lp_module.resolve_lp_options(instance, lp_options, field="lp_options")
@@ -316,7 +317,6 @@ def lp_round(instance: Instance, *, time_limit: float | None = None,
     relax = lp_module.lp(instance, time_limit=time_limit, options=options)
     lp_seconds = time.perf_counter() - t0
     if relax.status is not Status.RELAXATION or relax.bound is None:
-        from mgc.solvers.greedy import greedy
 
         g = greedy(instance)
         return Result(

@@ -1,7 +1,7 @@
 """Imported once by the local forkserver, so each forked worker process starts warm.
 
 First it makes the forkserver ignore Ctrl-C and die with the study's process
-(:func:`mgc.studies.executors.die_with_parent`), so no forkserver outlives a killed study.
+(:func:`mgc._process.die_with_parent`), so no forkserver outlives a killed study.
 
 It loads the solver registry and runs the common methods once on a tiny instance (importing
 their backends and compiling anything compiled on first use), so a job's reported time is not
@@ -14,7 +14,8 @@ import sys
 
 signal.signal(signal.SIGINT, signal.SIG_IGN)  # the study's process decides when we stop
 
-from mgc.studies.executors import PARENT_ENV, die_with_parent  # noqa: E402
+from mgc._process import die_with_parent  # noqa: E402
+from mgc.studies.executors import PARENT_ENV  # noqa: E402
 
 # No watchdog thread on Linux (PR_SET_PDEATHSIG suffices): the forkserver forks the workers,
 # and a process that forks should have one thread.
@@ -22,8 +23,10 @@ die_with_parent(int(os.environ[PARENT_ENV]) if os.environ.get(PARENT_ENV, "").is
                 watchdog=not sys.platform.startswith("linux"))
 
 import highspy  # noqa: E402, F401 - import only: no Highs object, no threads yet
+
 import mgc.studies.jobs  # noqa: E402, F401
 import mgc.studies.tasks  # noqa: E402, F401
+from mgc import Instance, solve
 from mgc.solvers import methods as _methods  # noqa: E402
 
 #: Only methods that start no threads: a process forked after HiGHS has started its thread
@@ -32,7 +35,6 @@ WARM = ("greedy", "lazy-greedy", "brute-force")
 
 
 def _warm() -> None:
-    from mgc import Instance, solve
 
     tiny = Instance.from_covers([[{0: 1.5}, {1: 1.0}], [{0: 1.0}]], n_targets=2)
     known = set(_methods())

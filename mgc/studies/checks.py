@@ -50,6 +50,8 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from mgc.files import read_bytes
+
 __all__ = ["check_row", "store_key", "row_digest", "environment_error", "UNCHECKED",
            "KEY_ENV", "KEY_BYTES"]
 
@@ -91,7 +93,6 @@ def store_key() -> bytes | None:
 
 
 def _read_key(path: Path) -> bytes | None:
-    from mgc.files import read_bytes
 
     try:
         data = read_bytes(path, max_bytes=4 * KEY_BYTES)

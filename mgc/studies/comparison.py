@@ -54,9 +54,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import mgc
+from mgc import plotting
 from mgc.budget import memory_budget_bytes
 from mgc.errors import FormatError, InvalidArgumentError
+from mgc.files import check_depth, read_text
 from mgc.library import find_library
+from mgc.solvers import method_info
+from mgc.studies.jobs import Job
+from mgc.studies.runner import run_jobs
+from mgc.validation import check_budget
 
 __all__ = [
     "CONSISTENCY_RTOL",
@@ -153,7 +160,6 @@ def _entry(raw: Any, where: str, path: Path) -> dict[str, Any] | None:
 
 def load_solutions(path: str | os.PathLike[str]) -> Solutions:
     """Read a solutions file (format in the module docstring)."""
-    from mgc.files import check_depth, read_text
 
     path = Path(path)
     try:
@@ -234,7 +240,6 @@ def instance_files(paths: Sequence[str | os.PathLike[str]], *,
     [('b.json', True), ('sub/a.json.gz', True)]
     >>> folder.cleanup()
     """
-    from mgc.validation import check_budget
 
     out: dict[str, tuple[Path, bool]] = {}
 
@@ -315,7 +320,6 @@ class CompareReport:
 
 
 def _parse_methods(methods: Sequence[str] | str) -> list[str]:
-    from mgc.solvers import method_info
 
     if isinstance(methods, str):
         methods = [m.strip() for m in methods.split(",")]
@@ -331,7 +335,6 @@ def _check_options(options: Mapping[str, Mapping[str, Any]] | None,
                    methods: list[str]) -> dict[str, dict[str, Any]]:
     """Refuse, before anything runs, options for methods not compared, not taken or invalid
     (the method's own record checks them, as :func:`mgc.solve` does)."""
-    from mgc.solvers import method_info
 
     out: dict[str, dict[str, Any]] = {}
     for method, opts in (options or {}).items():
@@ -356,12 +359,6 @@ def compare(files: Sequence[str | os.PathLike[str]], methods: Sequence[str] | st
     ``store`` is a :class:`~mgc.studies.Store`; ``options`` maps a method name to its solve
     options; the other arguments go to :func:`mgc.studies.run_jobs`.
     """
-    import mgc
-    from mgc.errors import FormatError
-    from mgc.solvers import method_info
-    from mgc.studies.jobs import Job
-    from mgc.studies.runner import run_jobs
-
     methods = _parse_methods(methods)
     if not files:
         raise InvalidArgumentError("files", [], "name at least one instance file")
@@ -509,8 +506,6 @@ def plot(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike[str], *,
     Returns the path.
     """
     import numpy as np
-
-    from mgc import plotting
 
     plotting.check_path(path, dpi=dpi)
     summary = summarise(rows)

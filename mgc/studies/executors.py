@@ -34,13 +34,14 @@ import multiprocessing
 import os
 import signal
 import sys
-import threading
 import time
 from collections.abc import Iterator
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from typing import Any, Callable
 
+from mgc._process import die_with_parent
 from mgc.errors import InvalidArgumentError, MGCError
+from mgc.files import silenced
 from mgc.validation import check_int
 
 __all__ = ["InlineExecutor", "open_executor", "local_executor", "default_workers",
@@ -63,34 +64,6 @@ class ClusterLost(MGCError, RuntimeError):
     """The Dask scheduler went away while jobs were running (the CLI exits 1 for it)."""
 
     exit_status = 1
-
-
-def die_with_parent(parent: int | None = None, *, watchdog: bool = True) -> None:
-    """Make this process end when its parent does (Linux: ``PR_SET_PDEATHSIG`` SIGKILL; with
-    ``watchdog``, also a thread polling the parent once a second). ``parent`` is also watched
-    when given (the study's process, for workers forked by a forkserver)."""
-    ppid = os.getppid()
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
-        except (OSError, AttributeError):  # pragma: no cover - no libc prctl
-            pass
-    if os.getppid() != ppid or ppid == 1:  # the parent died before we could ask
-        os._exit(1)
-
-    from mgc.files import pid_alive
-
-    def watch() -> None:
-        while True:
-            time.sleep(1.0)
-            if os.getppid() != ppid or (parent is not None and not pid_alive(parent)):
-                os._exit(1)
-
-    if watchdog:
-        threading.Thread(target=watch, name="mgc-watchdog", daemon=True).start()
 
 
 def _worker_start(parent: int) -> None:
@@ -121,7 +94,6 @@ def _quiet_resource_tracker() -> None:
     tracker = resource_tracker._resource_tracker  # noqa: SLF001 - no public way to ask
     if getattr(tracker, "_fd", None) is not None:
         return
-    from mgc.files import silenced
 
     with silenced(2):
         resource_tracker.ensure_running()

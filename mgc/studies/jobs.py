@@ -42,8 +42,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+from mgc import __version__
 from mgc.errors import InvalidArgumentError
+from mgc.instance import Instance
 from mgc.studies.checks import environment_error
+from mgc.studies.fingerprint import code_fingerprint
 from mgc.validation import check_time_limit
 
 __all__ = ["Job", "TASKS", "resolve_task", "execute", "canonical_json", "input_key",
@@ -77,7 +80,6 @@ def _sha(text: str) -> str:
 
 def input_key(value: Any) -> str:
     """``"instance:<content hash>"`` for an Instance, else ``"json:<sha256 of canonical JSON>"``."""
-    from mgc.instance import Instance
 
     if isinstance(value, Instance):
         return "instance:" + value.content_hash
@@ -128,7 +130,6 @@ class Job:
         object.__setattr__(self, "labels", _json_mapping("labels", self.labels))
         object.__setattr__(self, "time_limit", check_time_limit(self.time_limit))
         if not self.version:
-            from mgc import __version__
 
             object.__setattr__(self, "version", __version__)
         if not self.code:
@@ -181,7 +182,6 @@ def code_of(task: str, options: Mapping[str, Any]) -> str:
     A task that cannot be imported here (it may exist only on the workers) gets ``"unknown"``:
     its results are still keyed by the version label.
     """
-    from mgc.studies.fingerprint import code_fingerprint
 
     try:
         fn = resolve_task(task)

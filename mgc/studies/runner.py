@@ -51,7 +51,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mgc.studies.checks import check_row, environment_error
-from mgc.studies.executors import ClusterLost, open_executor
+from mgc.studies.executors import ClusterLost, default_workers, open_executor
 from mgc.studies.jobs import Job, execute, resolve_task
 from mgc.studies.store import Store
 
@@ -317,7 +317,6 @@ class _Run:
     def compute(self, todo: Sequence[Job], workers: int | None, scheduler: str | None,
                 scheduler_file: str | None) -> None:
         if workers is None and scheduler is None and scheduler_file is None:
-            from mgc.studies.executors import default_workers
 
             workers = min(default_workers(), len(todo))
         queue: deque[Job] = deque(todo)

@@ -84,6 +84,7 @@ from typing import Any
 import numpy as np
 
 from mgc.errors import InvalidArgumentError
+from mgc.files import pid_alive, write_text_atomic
 from mgc.studies.checks import row_digest, store_key
 
 __all__ = ["Store", "SCHEMA_VERSION", "APPLICATION_ID", "STALE_CLAIM_SECONDS", "write_table",
@@ -452,7 +453,6 @@ def _stale(host: str, pid: int, heartbeat: float, now: float) -> bool:
     if now - heartbeat > STALE_CLAIM_SECONDS:
         return True
     if host == _HOST and pid != os.getpid():
-        from mgc.files import pid_alive
 
         return not pid_alive(pid)
     return False
@@ -572,6 +572,5 @@ def write_table(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike[str])
         table = pa.table({c: [r.get(c) for r in rows] for c in cols})
         pq.write_table(table, str(path))
         return
-    from mgc.files import write_text_atomic
 
     write_text_atomic(path, table_text(rows))

@@ -30,7 +30,10 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
+import mgc
 from mgc import tolerances
+from mgc.errors import SolverError
+from mgc.solvers import method_info
 
 __all__ = ["solve", "check_solve", "instance_facts", "MAX_STAT_LIST", "CHECK_RTOL",
            "CHECK_ENUMERATE_LIMIT"]
@@ -55,8 +58,6 @@ def instance_facts(instance: Any) -> dict[str, Any]:
 def solve(instance: Any, *, method: str, time_limit: float | None = None,
           **options: Any) -> dict[str, Any]:
     """Solve ``instance`` with ``method``; the ``mgc-result`` dict plus instance facts."""
-    import mgc
-    from mgc.errors import SolverError
 
     try:
         result = mgc.solve(instance, method=method, time_limit=time_limit, **options)
@@ -75,7 +76,6 @@ def solve(instance: Any, *, method: str, time_limit: float | None = None,
 
 
 def _method_modules(options: dict[str, Any]) -> list[str]:
-    from mgc.solvers import method_info
 
     module = getattr(method_info(options["method"]).function, "__module__", None)
     return [module] if module else []

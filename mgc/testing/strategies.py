@@ -11,6 +11,7 @@ from hypothesis.errors import InvalidArgument
 from hypothesis.strategies import SearchStrategy
 
 from mgc.errors import InvalidArgumentError, InvalidInstanceError
+from mgc.generators.registry import generate, get_kind
 from mgc.instance import Instance
 
 __all__ = ["instances", "assignments", "instance_and_assignment", "qualities", "generated",
@@ -166,7 +167,6 @@ def generated(kind: str, *, seeds: Any = (0, 2**32 - 1), **params: Any) -> Searc
     >>> from mgc.testing import generated
     >>> strategy = generated("geometric", k=3, m=5, n=10)
     """
-    from mgc.generators.registry import generate, get_kind
 
     try:
         get_kind(kind)

@@ -91,7 +91,8 @@ def _geometric(tmp_path) -> Path:
 
 
 def test_solve_with_a_network(tmp_path):
-    from mgc.network import Network, load_network, robot_positions, save_network
+    from mgc.importing.networks import robot_positions
+    from mgc.network import Network, load_network, save_network
 
     inst_path = _geometric(tmp_path)
     inst = mgc.load(inst_path)

@@ -29,16 +29,16 @@ def test_cli_worst_bad_arguments(capsys):
 
 def test_cli_worst_a_failed_cell_exits_1_after_the_others(tmp_path, monkeypatch, capsys):
     """Issue 20: any failed job makes worst exit 1, after printing what finished."""
-    import mgc.search.driver as driver
+    import mgc.search.worst as worst
 
-    real = driver.search
+    real = worst.search
 
     def fails_for_local_search(k, m, n, **kwargs):
         if kwargs.get("objective") == "local-search/opt":
             raise mgc.SolverError("the adversary's LP failed")
         return real(k, m, n, **kwargs)
 
-    monkeypatch.setattr(driver, "search", fails_for_local_search)
+    monkeypatch.setattr(worst, "search", fails_for_local_search)
     code = main(["worst", "--sizes", "2x2x2", "--methods", "greedy,local-search", "--levels", "1",
                  "--json"])
     captured = capsys.readouterr()

@@ -260,7 +260,7 @@ def test_neighbours_that_share_targets_give_one_half(seed):
     """Sung et al.'s setting: radial moves of 1 m and a 2 m footprint, so two robots can see a
     common target only within 2 (1 + 2) = 6 m; with a 6 m range they hear each other, and the
     run proves 1/2 although alpha of the range graph is larger."""
-    from mgc.network import robot_positions
+    from mgc.importing.networks import robot_positions
 
     inst = generate("geometric", k=12, m=9, n=60, area_per_robot=30.0, seed=seed)
     net = Network.from_positions(robot_positions(inst), 6.0)

@@ -64,10 +64,11 @@ from typing import Any
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.search.exact.adversary import KINDS, Worst, kind_of, worst_weights
+from mgc.search.exact.realise import realise
 from mgc.search.exact.run import DEFAULT_MAX_STRUCTURES, ExactOutcome, exact_search
 from mgc.search.exact.spaces import Space
 from mgc.search.exact.structure import Structure
-from mgc.search.objective import Objective
+from mgc.search.objective import Objective, guarantee
 from mgc.search.verification import Verified
 
 __all__ = ["EXACT_METHODS", "check_exact_objective", "exact_worst_instance", "ExactFound",
@@ -118,8 +119,6 @@ def exact_worst_instance(objective: Objective, k: int, m: int, n: int, *, levels
                          solves: int | None = None, seconds: float | None = None, rng: int = 0,
                          max_structures: int | None = None, progress=None) -> ExactFound:
     """:func:`exact_search` for ``objective``, then the worst structure's instance, verified."""
-    from mgc.search.exact.realise import realise
-    from mgc.search.objective import guarantee
 
     kind = check_exact_objective(objective)
     g = guarantee(objective.method, k)

@@ -54,7 +54,7 @@ from mgc.errors import InvalidArgumentError
 from mgc.network import Network
 from mgc.search.exact import paths as P
 from mgc.search.exact.structure import Structure
-from mgc.search.exact.system import MARGIN_TOL, LPCounter, System
+from mgc.search.exact.system import MARGIN_TOL, LPCounter, System, solve_lp
 from mgc.search.exact.vertices import TooManyVertices, Vertex, arrangement_vertices
 from mgc.solvers.decentralised import information_dag
 
@@ -293,7 +293,6 @@ def _lp_round(S: Structure, counter: LPCounter, floor: float) -> Worst | None:
 
 # ---------------------------------------------------------------------- the LP gap
 def _lp_gap(S: Structure, counter: LPCounter, floor: float) -> Worst | None:
-    from mgc.search.exact.system import solve_lp
 
     covers = np.array([cov for _, cov in competitors(S)])
     E = S.n_elements
@@ -328,7 +327,6 @@ def _alternate(S: Structure, best_weights, counter: LPCounter, rounds: int = 20)
     """A good LP point when the vertices are too many to list: from the uniform point,
     alternate the best weights for s and the LP's optimum s for those weights (each step
     cannot lower L_d(s) / OPT(d)); the point is rationalised (denominators <= 1000)."""
-    from mgc.search.exact.system import solve_lp
 
     K, E, k = S.n_candidates, S.n_elements, S.k
     s = np.repeat(1.0 / np.asarray(S.counts, dtype=float), S.counts)

@@ -40,6 +40,7 @@ import networkx as nx
 
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
+from mgc.io import to_document
 from mgc.network import Network, independence_number, load_network
 from mgc.search.exact.adversary import VALUE_TOL, Worst
 from mgc.search.exact.realise import realise
@@ -207,7 +208,6 @@ class GraphRow:
     violation: str | None
 
     def to_dict(self) -> dict[str, Any]:
-        from mgc.io import to_document
 
         return {"sizes": list(self.sizes), "graph": self.network.to_dict(), "alpha": self.alpha,
                 "bound": self.bound, "tight_family": self.tight, "family_ratio": self.family,

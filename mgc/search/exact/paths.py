@@ -41,6 +41,7 @@ import numpy as np
 
 from mgc.search.exact.structure import Structure
 from mgc.search.exact.system import System
+from mgc.solvers.local_search import fw_weights
 
 __all__ = ["greedy_paths", "info_greedy_paths", "local_search_paths", "lp_round_paths",
            "canonical_labels", "trajectory_labels", "fw_alpha"]
@@ -150,7 +151,6 @@ def trajectory_labels(S: Structure, assignment: tuple[int, ...]) -> tuple[Struct
 
 def fw_alpha(k: int) -> np.ndarray:
     """alpha_h = beta_1 + ... + beta_h (h = 0..k) of mgc's non-oblivious local search."""
-    from mgc.solvers.local_search import fw_weights
 
     return np.concatenate([[0.0], np.cumsum(fw_weights(k + 1))])[: k + 1]
 

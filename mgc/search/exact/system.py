@@ -20,6 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from mgc.errors import SolverError
+from mgc.solvers.highs import load_highspy
 
 __all__ = ["System", "MARGIN_TOL", "LPCounter", "solve_lp"]
 
@@ -39,7 +40,6 @@ class LPCounter:
 def solve_lp(cost: np.ndarray, rows: np.ndarray, row_lo: np.ndarray, row_hi: np.ndarray,
         col_lo: np.ndarray, col_hi: np.ndarray, counter: LPCounter) -> tuple[str, np.ndarray | None, float]:
     """max cost . x s.t. row_lo <= rows x <= row_hi, col_lo <= x <= col_hi (HiGHS)."""
-    from mgc.solvers.highs import load_highspy
 
     hs = load_highspy()
     counter.solves += 1
@@ -68,7 +68,6 @@ _SOLVER: list = []
 
 def _solver():
     """One quiet HiGHS object per process, cleared before each model (saves its set-up)."""
-    from mgc.solvers.highs import load_highspy
 
     if not _SOLVER:
         h = load_highspy().Highs()
