@@ -4,6 +4,7 @@ reported; a lost scheduler is noticed in seconds; an unreachable one fails fast.
 
 from __future__ import annotations
 
+import sqlite3
 import threading
 import time
 
@@ -63,8 +64,20 @@ def test_a_lost_scheduler_is_noticed_within_seconds_and_nothing_transient_is_sto
         slow = [Job("mgc.testing.tasks:sleep", {"seconds": 60, "i": i}) for i in range(4)]
         killed = {}
 
-        def kill():
-            time.sleep(5)
+        def kill():  # once the two quick jobs are stored (however loaded the machine is)
+            deadline = time.monotonic() + 120
+            while time.monotonic() < deadline:
+                try:
+                    # read-only: connecting must not create the store before the run does
+                    with sqlite3.connect(f"file:{tmp_path / 's.sqlite'}?mode=ro", uri=True,
+                                         timeout=1) as db:
+                        if db.execute("SELECT count(*) FROM jobs WHERE status = 'ok'"
+                                      ).fetchone()[0] >= 2:
+                            break
+                except sqlite3.Error:
+                    pass
+                time.sleep(0.2)
+            time.sleep(1.0)  # the slow jobs are running
             killed["at"] = time.monotonic()
             cluster["processes"][0].kill()
 
