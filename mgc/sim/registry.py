@@ -368,6 +368,21 @@ _COMPONENTS = (
               "Kalman tracks, from its measurements and those its neighbours share"),
     Component("belief", "none", "mgc.sim.beliefs:NoBelief", "a lost target is not predicted "
               "until seen again (Section VI)"),
+    Component("belief", "grid", "mgc.sim.beliefs:grid_belief", "a grid filter per target: "
+              "its mass spreads from where it was last measured at max_target_speed inside "
+              "the walls, and leaves the cells seen without it; a lost target's cells are "
+              "planned for, weighted by probability x belief_value", params=(
+                  Param("belief_cell", "float", 1.0, "side of the grid belief's cells, m",
+                        check=_positive("belief_cell"), group="belief"),
+                  Param("belief_value", "float", 1.0, "worth of re-acquiring a lost track, "
+                        "against 1 for a tracked target (grid belief)",
+                        check=_float("belief_value", minimum=0.0), group="belief"),
+                  Param("belief_unseen", "bool", True, "targets never seen carry the start "
+                        "square's uniform prior (grid belief)",
+                        check=lambda v, _: check_bool("belief_unseen", v), group="belief"),
+                  Param("belief_min_weight", "float", 1e-3, "cells below this weight x "
+                        "belief_value are not planned for (grid belief)",
+                        check=_float("belief_min_weight", minimum=0.0), group="belief"))),
     Component("communication", "complete", "mgc.sim.communication:Complete",
               "every robot hears every other (Section II)"),
     Component("communication", "range", f"{_F}:range_communication", "robots within "
