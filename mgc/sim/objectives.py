@@ -16,6 +16,26 @@ true positions (``realised_objective``).
     target further from the robot than the candidate's reach plus the footprint's radius
     plus its own predicted displacement is skipped (a grid index,
     :mod:`mgc.sim._pairs`), and the pairs left are scored in one vectorised pass.
+    What it values: seeing each target once, close (the paper's objective).
+:class:`CoverageObjective` (``"coverage"``)
+    the round's sensing instants sampled at ``instants`` evenly spaced instants (the last
+    one the round's end); target ``i`` at sampled instant ``s`` is its own column, worth
+    ``weight_i / instants`` to whichever robots have it in view then (quality kind
+    ``"binary-footprint"`` at that instant alone). A target's value is the fraction of the
+    sampled instants in which some robot sees it: a second robot over the same target at
+    the same instant adds nothing, over it at other instants only the instants the first
+    misses (diminishing overlap: the max of MGC per instant). What it values: keeping every
+    target in view for the whole round, however far, and handing a target on rather than
+    doubling it.
+:class:`MixObjective` (``"mix"``)
+    the quality objective's columns beside the coverage objective's scaled by
+    ``mix_weight``: an instance whose value is ``f_quality + mix_weight f_coverage``
+    (both MGC, so the sum is MGC on the union of their columns). With the default
+    ``mix_weight`` 0.25 the two terms are of one size for a target seen close (quality at
+    most ``1 / altitude``, 0.29 at 3.5 m; coverage at most 1).
+
+Every objective's instance is a weighted MGC instance, so every planner and its guarantee
+apply to it unchanged; the guarantee is then on that objective, not the paper's.
 """
 
 from __future__ import annotations
@@ -30,9 +50,10 @@ from mgc.sensing.quality import quality_kinds
 from mgc.sim._pairs import near_pairs
 from mgc.sim.robots import Candidates
 from mgc.sim.sensors import RELATIVE_KINDS, Sensor, level_poses
-from mgc.validation import check_choice
+from mgc.validation import check_choice, check_float, check_int
 
-__all__ = ["Objective", "QualityObjective", "round_instance"]
+__all__ = ["Objective", "QualityObjective", "CoverageObjective", "MixObjective",
+           "round_instance", "sampled_instants", "side_by_side", "coverage_objective", "mix_objective"]
 
 
 class Objective(ABC):
@@ -69,6 +90,93 @@ class QualityObjective(Objective):
 
     def describe(self) -> dict:
         return {**super().describe(), "quality": self.quality}
+
+
+def sampled_instants(steps: int, instants: int) -> np.ndarray:
+    """``min(instants, steps)`` evenly spaced indices of a round's ``steps`` sensing
+    instants, the last one the round's end: ``ceil((l + 1) steps / instants) - 1``."""
+    n = min(int(instants), int(steps))
+    return np.ceil(np.arange(1, n + 1) * steps / n - 1e-9).astype(np.int64) - 1
+
+
+class CoverageObjective(Objective):
+    """The fraction of the sampled instants each target is in some robot's view (module
+    docstring); ``instants`` the instants sampled per round."""
+
+    name = "coverage"
+
+    def __init__(self, instants: int = 4) -> None:
+        self.instants = check_int("coverage_instants", instants, minimum=1)
+
+    def parts(self, start, cands, targets, sensor, weights, scale, *, columns, n_columns
+              ) -> list[Instance]:
+        """One instance per sampled instant (the target's value there ``scale / instants``
+        times its weight)."""
+        S, h = targets.shape[:2]
+        picked = sampled_instants(S, self.instants)
+        w = np.ones(h) if weights is None else np.asarray(weights, dtype=float)
+        w = w * (scale / picked.size)
+        out = []
+        for s in picked.tolist():
+            at = Candidates(cands.paths[:, s:s + 1], cands.velocities, cands.offsets,
+                            cands.names, cands.stay)
+            out.append(round_instance(start, at, targets[s:s + 1], sensor, "binary-footprint",
+                                      w, columns=columns, n_columns=n_columns, names=False))
+        return out
+
+    def instance(self, start, cands, targets, sensor, weights=None, *, columns=None,
+                 n_columns=None):
+        return side_by_side(self.parts(start, cands, targets, sensor, weights, 1.0,
+                                       columns=columns, n_columns=n_columns),
+                            cands.names if columns is None else None)
+
+    def describe(self) -> dict:
+        return {**super().describe(), "instants": self.instants}
+
+
+class MixObjective(Objective):
+    """``f_quality + mix_weight f_coverage`` on the union of their columns (module
+    docstring)."""
+
+    name = "mix"
+
+    def __init__(self, quality: str = "inverse-min-distance", *, instants: int = 4,
+                 mix_weight: float = 0.25) -> None:
+        self.quality = QualityObjective(quality)
+        self.coverage = CoverageObjective(instants)
+        self.mix_weight = check_float("mix_weight", mix_weight, minimum=0.0)
+
+    def instance(self, start, cands, targets, sensor, weights=None, *, columns=None,
+                 n_columns=None):
+        first = round_instance(start, cands, targets, sensor, self.quality.quality, weights,
+                               columns=columns, n_columns=n_columns, names=False)
+        rest = self.coverage.parts(start, cands, targets, sensor, weights, self.mix_weight,
+                                   columns=columns, n_columns=n_columns)
+        return side_by_side([first, *rest], cands.names if columns is None else None)
+
+    def describe(self) -> dict:
+        return {**super().describe(), "quality": self.quality.quality,
+                "instants": self.coverage.instants, "mix_weight": self.mix_weight}
+
+
+def side_by_side(parts: list[Instance], names: tuple[str, ...] | None) -> Instance:
+    """One instance whose columns are those of ``parts`` (same candidates) one after the
+    other: its value is the sum of theirs (each part's columns its own targets)."""
+    first = parts[0]
+    c = first.n_candidates
+    rows, cols, vals = [], [], []
+    shift = 0
+    for p in parts:
+        rows.append(np.repeat(np.arange(c), np.diff(p.indptr)))
+        cols.append(p.indices + shift)
+        vals.append(p.data)
+        shift += p.n_targets
+    row = np.concatenate(rows)
+    order = np.argsort(row, kind="stable")
+    indptr = np.zeros(c + 1, dtype=np.int64)
+    np.cumsum(np.bincount(row, minlength=c), out=indptr[1:])
+    return Instance.from_csr(indptr, np.concatenate(cols)[order], np.concatenate(vals)[order],
+                             first.offsets, shift, trajectory_names=names)
 
 
 def round_instance(start: np.ndarray, cands: Candidates, targets: np.ndarray, sensor: Sensor,
@@ -194,3 +302,13 @@ def _by_robot(start: np.ndarray, cands: Candidates, targets: np.ndarray, sensor:
         cols_i.append(near[c])
         vals_i.append(q[r, c])
     return np.concatenate(rows_i), np.concatenate(cols_i), np.concatenate(vals_i)
+
+
+def mix_objective(quality: str, coverage_instants: int, mix_weight: float) -> MixObjective:
+    """The registry's ``"mix"`` objective from the config's parameters."""
+    return MixObjective(quality, instants=coverage_instants, mix_weight=mix_weight)
+
+
+def coverage_objective(coverage_instants: int) -> CoverageObjective:
+    """The registry's ``"coverage"`` objective from the config's parameters."""
+    return CoverageObjective(coverage_instants)

@@ -390,6 +390,17 @@ _COMPONENTS = (
               "latency steps late"),
     Component("objective", "quality", f"{_F}:quality_objective", "predicted targets in view, "
               "weighted by the quality kind (Section V)"),
+    Component("objective", "coverage", "mgc.sim.objectives:coverage_objective",
+              "the fraction of coverage_instants sampled instants each predicted target is in "
+              "some robot's view (overlap at an instant counts once)", params=(
+                  Param("coverage_instants", "int", 4, "instants of a round the coverage "
+                        "and mix objectives sample", check=_int("coverage_instants", minimum=1),
+                        group="objective"),)),
+    Component("objective", "mix", "mgc.sim.objectives:mix_objective",
+              "the quality objective plus mix_weight x the coverage objective", params=(
+                  Param("mix_weight", "float", 0.25, "weight of the coverage term of the mix "
+                        "objective", check=_float("mix_weight", minimum=0.0),
+                        group="objective"),)),
     Component("planner", "random", "mgc.sim.planners:RandomPlanner",
               "a uniformly random candidate per robot"),
     Component("planner", "stay", "mgc.sim.planners:StayPlanner", "every robot stays"),

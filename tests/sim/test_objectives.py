@@ -102,3 +102,79 @@ def test_inverse_area_is_scored_robot_by_robot():
     inst = round_instance(state.positions, cands, targets, DiscSensor(), "inverse-area")
     full = DiscSensor().qualities("inverse-area", level_poses(cands.paths), targets)
     assert np.array_equal(inst.qualities.toarray(), full)
+
+
+# ---------------------------------------------------------------------------- coverage, mix
+def test_sampled_instants_end_at_the_round_end():
+    from mgc.sim.objectives import sampled_instants
+
+    assert sampled_instants(20, 4).tolist() == [4, 9, 14, 19]
+    assert sampled_instants(20, 1).tolist() == [19]
+    assert sampled_instants(3, 5).tolist() == [0, 1, 2]
+
+
+def _coverage_by_hand(sensor, cands, targets, a, picked, weights):
+    """Each target's weight times the fraction of the picked instants some chosen robot has
+    it in view (the union over robots per instant)."""
+    rows = cands.offsets[:-1] + np.asarray(a)
+    poses = level_poses(cands.paths[rows])  # (k, S, 6)
+    seen = sensor.visible(poses[:, :, None, :], targets[None])  # (k, S, n)
+    union = seen.any(axis=0)[picked]  # (instants, n)
+    return float((union.mean(axis=0) * weights).sum())
+
+
+@pytest.mark.parametrize("sensor", [DiscSensor(60.0), CameraSensor()], ids=["disc", "camera"])
+def test_coverage_objective_is_the_fraction_of_instants_in_view(sensor):
+    from mgc.objective import evaluate
+    from mgc.sim.objectives import CoverageObjective, MixObjective, sampled_instants
+
+    state, cands, targets = planning_round(4, 60, 5)
+    weights = np.linspace(0.5, 1.5, 60)
+    cov = CoverageObjective(instants=5)
+    inst = cov.instance(state.positions, cands, targets, sensor, weights)
+    assert inst.n_targets == 5 * 60 and inst.trajectory_names == cands.names
+    picked = sampled_instants(20, 5)
+    mix = MixObjective(instants=5, mix_weight=0.4)
+    qual = QualityObjective()
+    rng = np.random.default_rng(0)
+    values = []
+    for _ in range(12):
+        a = np.floor(rng.random(4) * cands.counts()).astype(int)
+        want = _coverage_by_hand(sensor, cands, targets, a, picked, weights)
+        got = float(evaluate(inst, a))
+        assert got == pytest.approx(want, rel=1e-12, abs=1e-12)
+        values.append(got)
+        q = float(evaluate(qual.instance(state.positions, cands, targets, sensor, weights), a))
+        m = float(evaluate(mix.instance(state.positions, cands, targets, sensor, weights), a))
+        assert m == pytest.approx(q + 0.4 * got, rel=1e-12)
+    assert max(values) > 0  # the scene is not empty
+    assert mix.describe() == {"model": "mix", "quality": "inverse-min-distance",
+                              "instants": 5, "mix_weight": 0.4}
+
+
+def test_objectives_are_selected_by_name_and_checked():
+    from mgc.sim import SimulationConfig
+
+    c = SimulationConfig.from_dict({"objective": "mix", "mix_weight": 0.5,
+                                    "coverage_instants": 2})
+    part = c.components().objective
+    assert (part.name, part.mix_weight, part.coverage.instants) == ("mix", 0.5, 2)
+    assert SimulationConfig.from_dict({"objective": "coverage"}).components().objective.name \
+        == "coverage"
+    with pytest.raises(InvalidArgumentError, match="coverage_instants"):
+        SimulationConfig.from_dict({"objective": "coverage", "coverage_instants": 0})
+    with pytest.raises(InvalidArgumentError, match="objective"):
+        SimulationConfig.from_dict({"objective": "nonsense"})
+
+
+@pytest.mark.parametrize("objective", ["coverage", "mix"])
+def test_objectives_in_the_loop_are_deterministic(objective):
+    from mgc.sim import simulate
+
+    a = simulate(robots=2, targets=8, rounds=3, seed=4, objective=objective).to_dict()
+    b = simulate(robots=2, targets=8, rounds=3, seed=4, objective=objective).to_dict()
+    for d in (a, b):
+        d["summary"].pop("wall_seconds"), d["summary"].pop("planner_seconds")
+        for r in d["rounds"]:
+            r.pop("planner_seconds")
+    assert a == b and a["config"]["objective"] == objective
