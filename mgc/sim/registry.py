@@ -306,6 +306,15 @@ _PARAMETERS = (
     Param("time_limit", "float", None, "planner seconds per round (exact methods)",
           optional=True, default_text="no limit", check=lambda v, _: check_time_limit(v),
           group=_g["planner"]),
+    Param("horizon", "int", 1, "rounds a centralised planner plans ahead (receding horizon, "
+          "the first flown; 1: the round alone, the paper's)", check=_int("horizon", minimum=1),
+          group=_g["planner"]),
+    Param("beam", "int", None, "nodes kept per robot and round of the horizon's tree "
+          "(lookahead)", optional=True, default_text="all",
+          check=_optional(_int("beam", minimum=1)), group=_g["planner"]),
+    Param("discount", "float", 1.0, "weight of round r of the horizon: discount^r (lookahead)",
+          check=_float("discount", minimum=0.0, maximum=1.0, strict_minimum=True),
+          group=_g["planner"]),
     Param("quality", "str", "inverse-min-distance", "mgc.sensing quality kind of the round's "
           "weights and of the quality metric", values=SENSING_QUALITIES, check=_quality,
           group=_g["objective"]),
@@ -410,9 +419,10 @@ _COMPONENTS = (
 )
 
 #: The factory of the planners named after an mgc.solve method.
-_SOLVER_PLANNER = Component("planner", "<mgc.solve method>", f"{_F}:solver_planner",
+_SOLVER_PLANNER = Component("planner", "<mgc.solve method>", "mgc.sim.lookahead:solver_planner",
                             "any mgc.solve method that returns an assignment (a decentralised "
-                            "one plans over the round's network)")
+                            "one plans over the round's network); a centralised one with "
+                            "horizon > 1 plans that many rounds ahead and flies the first")
 
 _ROLE_BY_NAME = {r.name: r for r in _ROLES}
 _BUILTIN: dict[tuple[str, str], Component] = {(c.role, c.name): c for c in _COMPONENTS}
