@@ -21,7 +21,7 @@ from mgc._lazy import lazy_exports
 #: mgc's own studies, in the report's order (modules of this package, each with a ``STUDY``).
 #: Here rather than in :mod:`~mgc.report.study` so that ``mgc reproduce --help`` reads it
 #: without importing anything (every CLI command builds that parser).
-BUILTIN = ("optimum", "adversarial", "theory", "sensing", "simulation")
+BUILTIN = ("optimum", "adversarial", "theory", "sensing", "simulation", "trial")
 
 _EXPORTS = {
     "reproduce": "mgc.report.reproduce",

@@ -30,8 +30,9 @@ TINY_SIMULATION = {"trials": 2, "rounds": 2, "targets": 10, "robots": (1, 2),
                    "planner_robots": (2,), "altitudes": (2.0, 4.0), "motions": ("random-walk",),
                    "estimators": (), "robust_robots": (1, 2), "robust_speeds": (0.5, 1.0),
                    "fig5_rounds": 3, "fig5_trials": 2}
+TINY_TRIAL = {"trials": 2, "rounds": 2, "robots": 2, "targets": 10}
 TINY = {"optimum": TINY_OPTIMUM, "adversarial": TINY_ADVERSARIAL, "theory": TINY_THEORY,
-        "sensing": TINY_SENSING, "simulation": TINY_SIMULATION}
+        "sensing": TINY_SENSING, "simulation": TINY_SIMULATION, "trial": TINY_TRIAL}
 
 
 @pytest.fixture(scope="session")

@@ -73,7 +73,7 @@ def squares():
 
 
 def test_the_five_sections_are_studies_in_the_reports_order():
-    assert studies()[:5] == list(BUILTIN)
+    assert studies()[:len(BUILTIN)] == list(BUILTIN)
     for key in BUILTIN:
         s = study_info(key)
         assert isinstance(s, Study) and s.key == key and s.title

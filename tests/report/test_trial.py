@@ -1,0 +1,119 @@
+"""The trial study (mgc.report.trial, issue 24): its points, paired differences against the
+references on common seeds, the verdicts from the intervals, and the quick preset end to end."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from mgc.report import trial as T
+from mgc.report.document import CHECK, FINDING, Output
+from mgc.sim.config import SimulationConfig
+from mgc.studies import Store, run_jobs
+
+
+def test_the_points_and_their_configurations():
+    quick = T.points(T.QUICK)
+    assert len(quick) == 2 * 2 * 2  # planners x beliefs x horizons, the paper's objective
+    assert [T.label(p) for p in quick[:2]] == ["greedy quality none h1", "ilp quality none h1"]
+    full = T.points(T.FULL)
+    assert len(full) == 4 + 2 + 2 * 4  # greedy alone over 2 rounds; the others at horizon 1
+    assert {p["planner"] for p in full if p["horizon"] == 2} == {"greedy"}
+    assert {p["horizon"] for p in full if p["objective"] != "quality"} == {1}
+    # a reference is the plain configuration (nothing set that is a default)
+    ref = T._params(T.FULL, quick[1], 3)
+    assert ref == {"robots": 8, "targets": 50, "rounds": 50, "max_target_speed": 0.5,
+                   "planner": "ilp", "seed": 3}
+    ahead = T._params(T.FULL, {"planner": "ilp", "objective": "mix", "belief": "grid",
+                               "horizon": 2}, 0)
+    assert ahead["time_limit"] == T.FULL["lookahead_time_limit"] and ahead["horizon"] == 2
+    cfg = SimulationConfig.from_dict(ahead)
+    assert (cfg.objective, cfg.belief, cfg.horizon) == ("mix", "grid", 2)
+
+
+def _rows(name, tracked, seconds=0.01):
+    planner, objective, belief, h = name.split()
+    return [{"point": name, "planner": planner, "objective": objective, "belief": belief,
+             "horizon": int(h[1:]), "seed": s, "mean_tracked": float(t),
+             "mean_quality": 1.0, "reacquired": 3.0, "mean_views_per_target": 1.2,
+             "mean_nearest_robot_distance": 3.0, "planner_seconds_by_round": [seconds] * 4}
+            for s, t in enumerate(tracked)]
+
+
+def _data(better, worse, slow_seconds=0.01):
+    rng = np.random.default_rng(0)
+    base = 20 + rng.normal(0, 2, 10)  # seed effects, shared by every point
+    rows = {"greedy quality none h1": _rows("greedy quality none h1", base),
+            "ilp quality none h1": _rows("ilp quality none h1", base + 1),
+            "ilp quality grid h1": _rows("ilp quality grid h1",
+                                         base + 1 + better + rng.normal(0, 0.1, 10),
+                                         slow_seconds),
+            "greedy mix none h1": _rows("greedy mix none h1",
+                                        base + 1 - worse + rng.normal(0, 0.1, 10))}
+    return T.analyse_rows(T.QUICK, rows)
+
+
+def test_paired_differences_and_verdicts():
+    data = _data(better=4.0, worse=1.0)
+    pts = {p["point"]: p for p in data["points"]}
+    d = pts["ilp quality grid h1"]["minus_ilp"]
+    assert d["mean"] == pytest.approx(4.0, abs=0.1) and d["high"] - d["low"] < 0.5  # paired
+    assert pts["greedy quality none h1"]["minus_ilp"]["mean"] == pytest.approx(-1.0)
+    cl = {c.text.split(" tracks")[0]: c for c in T.claims(data)}
+    assert cl["ilp quality grid h1"].held is True and cl["ilp quality grid h1"].kind == FINDING
+    assert cl["greedy mix none h1"].held is False
+    goal = next(c for c in T.claims(data) if "at least 10%" in c.text)
+    assert goal.held is True and "ilp quality grid h1" in goal.text  # +4 on ~21 is > 10%
+    assert "clears the goal: ilp quality grid h1" in goal.evidence
+    small = next(c for c in T.claims(_data(better=0.5, worse=1.0)) if "at least 10%" in c.text)
+    assert small.held is False  # +0.5 on ~21: significantly below +10%
+
+
+def test_one_trial_decides_nothing():
+    rng = np.random.default_rng(0)
+    base = 20 + rng.normal(0, 2, 1)
+    one = {"greedy quality none h1": _rows("greedy quality none h1", base),
+           "ilp quality none h1": _rows("ilp quality none h1", base + 1),
+           "ilp quality grid h1": _rows("ilp quality grid h1", base + 9)}
+    assert [c.held for c in T.claims(T.analyse_rows(T.QUICK, one))] == [None, None]
+
+
+def test_the_goal_fails_when_planning_overruns_the_round():
+    data = _data(better=4.0, worse=1.0, slow_seconds=2.5)
+    goal = next(c for c in T.claims(data) if "at least 10%" in c.text)
+    assert goal.held is False and "2500 ms" in goal.evidence
+
+
+def test_the_lookahead_check_reads_the_planner_times():
+    rng = np.random.default_rng(1)
+    base = 20 + rng.normal(0, 2, 5)
+    rows = {"greedy quality none h1": _rows("greedy quality none h1", base),
+            "ilp quality none h1": _rows("ilp quality none h1", base + 1),
+            "greedy quality none h2": _rows("greedy quality none h2", base + 2, 3.0)}
+    check = [c for c in T.claims(T.analyse_rows(T.QUICK, rows)) if c.kind == CHECK]
+    assert len(check) == 1 and check[0].held is False and "3000 ms" in check[0].evidence
+
+
+@pytest.mark.slow
+def test_the_quick_preset_end_to_end(tmp_path):
+    study = T.STUDY
+    plan = study.plan(study.preset("quick", {"trials": 2, "rounds": 2}))
+    assert len(plan.all_jobs) == 8 * 2 + 1
+    with Store(":memory:") as store:
+        rep = run_jobs(plan.all_jobs, store=store, workers=0)
+    assert rep.errors == 0
+    data = study.analyse(plan, {o.job.key: o for o in rep.outcomes})
+    assert data["trials"] == 2 and len(data["points"]) == 8
+    out = Output(tmp_path / "report")
+    sec = study.write(data, out, formats=("png",), dpi=30)
+    for name in ("trial_points.png", "trial_search.png", "trial_trials.csv",
+                 "trial_study.json"):
+        assert (tmp_path / "report" / name).is_file()
+    doc = json.loads((tmp_path / "report" / "trial_study.json").read_text())
+    assert len(doc["claims"]) == len(sec.claims) and "| point |" in sec.extra_markdown
+    search = data["search"]
+    w, h = search["world"]
+    assert len(search["weights"]) == search["cells"][0] * search["cells"][1]
+    assert sum(search["weights"]) >= 0 and np.asarray(search["robots"]).shape[1] == 2
