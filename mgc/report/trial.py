@@ -283,7 +283,7 @@ def plot_search(fig_data: Mapping[str, Any], path: Path, *, dpi: float | None = 
     robots = np.asarray(fig_data["robots"])
     found = np.asarray(fig_data["found"])
     caption = (f"Round {fig_data['round']} of seed {fig_data['seed']} (the round with the most "
-               f"re-acquisitions, {fig_data['reacquired']}): the grid belief's weight per cell "
+               f"re-acquisitions, {fig_data['reacquired']} events): the grid belief's weight per cell "
                "at the round's start (expected lost targets x value), the robots' paths over "
                "the round (dot: start; circle: footprint at the end), and the true paths of "
                "the targets re-acquired in it.")

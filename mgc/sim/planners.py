@@ -30,6 +30,10 @@ robot motion and world to roll candidates forward, the network to know who hears
     best responses).
 :class:`RandomPlanner`, :class:`StayPlanner`
     baselines: a uniformly random candidate per robot, or every robot stays.
+
+A centralised method with ``horizon`` > 1 (``mgc simulate --horizon 2``) is a
+:class:`~mgc.sim.lookahead.LookaheadPlanner`: it plans that many rounds ahead over every
+robot's candidate sequences and flies the first round.
 """
 
 from __future__ import annotations
@@ -416,8 +420,10 @@ def planner_names() -> list[str]:
 
 
 def make_planner(name: str, *, time_limit: float | None = None,
-                 comm_rounds: int | None = None) -> Planner:
-    """The planner called ``name`` (see :func:`planner_names`)."""
+                 comm_rounds: int | None = None, horizon: int = 1) -> Planner:
+    """The planner called ``name`` (see :func:`planner_names`); ``horizon`` > 1 plans that
+    many rounds ahead (:mod:`mgc.sim.lookahead`)."""
     return registry.component("planner", name).build({"planner": name, "time_limit": time_limit,
                                                       "comm_rounds": comm_rounds,
-                                                      "planner_workers": 0})
+                                                      "planner_workers": 0, "horizon": horizon,
+                                                      "beam": None, "discount": 1.0})
