@@ -344,7 +344,7 @@ class TrialStudy(Study):
     """Planning for the trial (the module docstring)."""
 
     key = "trial"
-    title = "Planning for the trial: beliefs, objectives, lookahead"
+    title = "Planning for the trial (beliefs, objectives, lookahead)"
     presets = {"quick": QUICK, "full": FULL}
     figures = FIGURES
     tables = TABLES
