@@ -306,6 +306,15 @@ _PARAMETERS = (
     Param("time_limit", "float", None, "planner seconds per round (exact methods)",
           optional=True, default_text="no limit", check=lambda v, _: check_time_limit(v),
           group=_g["planner"]),
+    Param("horizon", "int", 1, "rounds a centralised planner plans ahead (receding horizon, "
+          "the first flown; 1: the round alone, the paper's)", check=_int("horizon", minimum=1),
+          group=_g["planner"]),
+    Param("beam", "int", None, "nodes kept per robot and round of the horizon's tree "
+          "(lookahead)", optional=True, default_text="all",
+          check=_optional(_int("beam", minimum=1)), group=_g["planner"]),
+    Param("discount", "float", 1.0, "weight of round r of the horizon: discount^r (lookahead)",
+          check=_float("discount", minimum=0.0, maximum=1.0, strict_minimum=True),
+          group=_g["planner"]),
     Param("quality", "str", "inverse-min-distance", "mgc.sensing quality kind of the round's "
           "weights and of the quality metric", values=SENSING_QUALITIES, check=_quality,
           group=_g["objective"]),
@@ -368,6 +377,21 @@ _COMPONENTS = (
               "Kalman tracks, from its measurements and those its neighbours share"),
     Component("belief", "none", "mgc.sim.beliefs:NoBelief", "a lost target is not predicted "
               "until seen again (Section VI)"),
+    Component("belief", "grid", "mgc.sim.beliefs:grid_belief", "a grid filter per target: "
+              "its mass spreads from where it was last measured at max_target_speed inside "
+              "the walls, and leaves the cells seen without it; a lost target's cells are "
+              "planned for, weighted by probability x belief_value", params=(
+                  Param("belief_cell", "float", 1.0, "side of the grid belief's cells, m",
+                        check=_positive("belief_cell"), group="belief"),
+                  Param("belief_value", "float", 1.0, "worth of re-acquiring a lost track, "
+                        "against 1 for a tracked target (grid belief)",
+                        check=_float("belief_value", minimum=0.0), group="belief"),
+                  Param("belief_unseen", "bool", True, "targets never seen carry the start "
+                        "square's uniform prior (grid belief)",
+                        check=lambda v, _: check_bool("belief_unseen", v), group="belief"),
+                  Param("belief_min_weight", "float", 1e-3, "cells below this weight x "
+                        "belief_value are not planned for (grid belief)",
+                        check=_float("belief_min_weight", minimum=0.0), group="belief"))),
     Component("communication", "complete", "mgc.sim.communication:Complete",
               "every robot hears every other (Section II)"),
     Component("communication", "range", f"{_F}:range_communication", "robots within "
@@ -375,6 +399,17 @@ _COMPONENTS = (
               "latency steps late"),
     Component("objective", "quality", f"{_F}:quality_objective", "predicted targets in view, "
               "weighted by the quality kind (Section V)"),
+    Component("objective", "coverage", "mgc.sim.objectives:coverage_objective",
+              "the fraction of coverage_instants sampled instants each predicted target is in "
+              "some robot's view (overlap at an instant counts once)", params=(
+                  Param("coverage_instants", "int", 4, "instants of a round the coverage "
+                        "and mix objectives sample", check=_int("coverage_instants", minimum=1),
+                        group="objective"),)),
+    Component("objective", "mix", "mgc.sim.objectives:mix_objective",
+              "the quality objective plus mix_weight x the coverage objective", params=(
+                  Param("mix_weight", "float", 0.25, "weight of the coverage term of the mix "
+                        "objective", check=_float("mix_weight", minimum=0.0),
+                        group="objective"),)),
     Component("planner", "random", "mgc.sim.planners:RandomPlanner",
               "a uniformly random candidate per robot"),
     Component("planner", "stay", "mgc.sim.planners:StayPlanner", "every robot stays"),
@@ -384,9 +419,10 @@ _COMPONENTS = (
 )
 
 #: The factory of the planners named after an mgc.solve method.
-_SOLVER_PLANNER = Component("planner", "<mgc.solve method>", f"{_F}:solver_planner",
+_SOLVER_PLANNER = Component("planner", "<mgc.solve method>", "mgc.sim.lookahead:solver_planner",
                             "any mgc.solve method that returns an assignment (a decentralised "
-                            "one plans over the round's network)")
+                            "one plans over the round's network); a centralised one with "
+                            "horizon > 1 plans that many rounds ahead and flies the first")
 
 _ROLE_BY_NAME = {r.name: r for r in _ROLES}
 _BUILTIN: dict[tuple[str, str], Component] = {(c.role, c.name): c for c in _COMPONENTS}
