@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _run(out: Path, full: bool, workers: str | None) -> dict:
-    cmd = [sys.executable, "-m", "mgc", "reproduce", "--out", str(out), "--no-progress"]
+    cmd = [sys.executable, "-m", "mgc", "reproduce", "--output-dir", str(out), "--no-progress"]
     cmd += [] if full else ["--quick"]
     cmd += ["--workers", workers] if workers else []
     load = os.getloadavg()[0]
@@ -38,13 +38,13 @@ def _run(out: Path, full: bool, workers: str | None) -> dict:
         raise SystemExit(f"mgc reproduce failed (exit {p.returncode}):\n{p.stderr[-3000:]}")
     text = p.stdout + p.stderr
     jobs = re.search(r"jobs: (\d+) computed, (\d+) from the store", text)
-    verdict = re.search(r"claims held.*", text)
+    verdict = re.search(r"(the paper: )?(\d+) of (\d+) claims held.*", text)
     held = re.search(r"(\d+) of (\d+) claims held", text)
     return {"wall_s": round(wall, 1), "load_before": round(load, 2),
             "load_after": round(os.getloadavg()[0], 2),
             "computed": int(jobs.group(1)), "from_store": int(jobs.group(2)),
             "held": int(held.group(1)), "claims": int(held.group(2)),
-            "verdict": text[held.start():verdict.end()] if held and verdict else None,
+            "verdict": verdict.group(0) if verdict else None,
             "output": text.splitlines()}
 
 

@@ -49,6 +49,8 @@ import threading
 import warnings
 from collections.abc import Iterator, Sequence
 
+from mgc.cli import vocabulary
+
 __all__ = ["main", "build_parser", "Terminated", "one_line", "MAX_LINE", "EXIT_OK", "EXIT_CHECK_FAILED",
            "EXIT_BAD_INPUT", "EXIT_INTERNAL", "EXIT_SOLVER_FAILED", "EXIT_INTERRUPTED"]
 
@@ -136,6 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
         p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
         module.configure(p)
         p.set_defaults(_run=module.run)
+    vocabulary.apply(parser)  # the old spellings, as deprecated aliases
     return parser
 
 

@@ -52,15 +52,17 @@ _TYPES = {"int": int, "float": float, "str": str, "floats": _floats}
 MAX_RANDOM_TRAJECTORIES = 10**7
 
 
-def add_parameter(group, param) -> None:
+def add_parameter(group, param, *, flag: str | None = None, **action) -> None:
     """Add the option of a generator parameter (:class:`mgc.generators.registry.Param`) to an
-    argparse parser or group: ``--name-with-dashes``, its type, accepted values and default
-    (the parser's default is the parameter's, and the help shows it once:
-    :func:`~mgc.generators.registry.option_help`). ``mgc import positions`` reuses it for the
-    geometric generator's motion and quality options."""
+    argparse parser or group: ``flag`` (default ``--name-with-dashes``; the CLI's vocabulary,
+    :data:`mgc.cli.vocabulary.GENERATOR_FLAGS`, names the counts), its type, accepted values
+    and default (the parser's default is the parameter's, and the help shows it once:
+    :func:`~mgc.generators.registry.option_help`); ``action`` overrides argparse keywords.
+    ``mgc import positions`` reuses it for the geometric generator's motion and quality
+    options."""
     from mgc.generators.registry import option_help
 
-    flag = "--" + param.name.replace("_", "-")
+    flag = flag or "--" + param.name.replace("_", "-")
     if param.type == "bool":
         group.add_argument(flag, dest=param.name, action=argparse.BooleanOptionalAction,
                            default=param.default, help=option_help(param))
@@ -70,12 +72,13 @@ def add_parameter(group, param) -> None:
         type_ = _optional(type_)
     # A closed set of values is shown by argparse as {a,b,c} (no metavar to hide it).
     extra = {"choices": param.choices} if param.choices else {"metavar": param.name.upper()}
-    group.add_argument(flag, dest=param.name, type=type_,
-                       default=argparse.SUPPRESS if param.required else param.default,
-                       required=param.required, help=option_help(param), **extra)
+    kwargs = {"type": type_, "default": argparse.SUPPRESS if param.required else param.default,
+              "required": param.required, "help": option_help(param), **extra, **action}
+    group.add_argument(flag, dest=param.name, **kwargs)
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
+    from mgc.cli.vocabulary import GENERATOR_FLAGS, CountOrPlacement
     from mgc.generators.registry import KINDS
 
     sub = parser.add_subparsers(dest="kind", metavar="KIND", parser_class=type(parser))
@@ -83,8 +86,17 @@ def configure(parser: argparse.ArgumentParser) -> None:
     for kind in KINDS.values():
         p = sub.add_parser(kind.name, help=kind.help, description=kind.help)
         group = p.add_argument_group(f"{kind.name} parameters")
+        flags = GENERATOR_FLAGS.get(kind.name, {})
+        layouts = {name: kind.param(name).choices for name in ("robots", "targets")
+                   if kind.name == "geometric"}
         for param in kind.params:
-            add_parameter(group, param)
+            extra = {}
+            if flags.get(param.name) in ("--robots", "--targets") and layouts:
+                # the old --robots LAYOUT / --targets LAYOUT still work (one deprecation line)
+                placement = flags[param.name][2:]
+                extra = {"action": CountOrPlacement, "placement": placement,
+                         "layouts": layouts[placement], "type": None, "metavar": "COUNT"}
+            add_parameter(group, param, flag=flags.get(param.name), **extra)
         p.add_argument("--seed", type=_seed, default=None,
                        help="random seed (default: a fresh one, recorded and printed)")
         p.add_argument("-o", "--output", required=True, metavar="FILE",

@@ -1,7 +1,8 @@
 """``mgc import positions|matrix``: an instance file from your own data.
 
-    mgc import positions --robots robots.csv --targets targets.csv --m 9 [motion and quality
-                         options of `mgc generate geometric`] -o instance.json
+    mgc import positions --robot-positions robots.csv --target-positions targets.csv
+                         [--trajectories 9] [motion and quality options of
+                         `mgc generate geometric`] -o instance.json
     mgc import matrix qualities.npy|.npz|.csv [--trajectories M|M1,M2,...] -o instance.json
 
 The file layouts are those of :mod:`mgc.importing`. The motion and quality options of
@@ -13,8 +14,12 @@ atomically; a bad file is one line naming the file, the line or index, the colum
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 NAME = "import"
+#: ``--trajectories``' default for positions: the paper's candidates, stay + 8 headings.
+DEFAULT_TRAJECTORIES = 9
+
 HELP = "build an instance from your own data: robot and target positions (CSV) or a quality matrix (CSV, .npy, .npz)"
 
 
@@ -36,16 +41,19 @@ def configure(parser: argparse.ArgumentParser) -> None:
                        description="An instance from robot and target positions: each robot "
                        "gets the candidate trajectories of --motion, each target the quality "
                        "of --quality; the options are those of `mgc generate geometric`.")
-    p.add_argument("--robots", required=True, metavar="ROBOTS.csv",
+    p.add_argument("--robot-positions", dest="robots", required=True, metavar="ROBOTS.csv",
                    help="robot positions: columns x, y in metres, optional z (start altitude) "
                         "and name; a header row names them (required)")
-    p.add_argument("--targets", required=True, metavar="TARGETS.csv",
+    p.add_argument("--target-positions", dest="targets", required=True, metavar="TARGETS.csv",
                    help="target positions: columns x, y in metres, optional vx, vy "
                         "(displacement per round) and name (required)")
     group = p.add_argument_group("motion and quality (as in mgc generate geometric)")
     geometric = get_kind("geometric")
     for name in POSITION_PARAMS:
-        add_parameter(group, geometric.param(name))
+        param = geometric.param(name)
+        if name == "m":  # the paper's candidates, stay + 8 headings, unless told otherwise
+            param = dataclasses.replace(param, required=False, default=DEFAULT_TRAJECTORIES)
+        add_parameter(group, param, flag="--trajectories" if name == "m" else None)
     p.add_argument("--seed", type=int, default=0,
                    help="seed of what is random: --target-speed headings, --motion graph paths "
                         "(default: 0)")

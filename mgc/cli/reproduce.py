@@ -1,6 +1,6 @@
 """``mgc reproduce``: run every study and write the report.
 
-    mgc reproduce [--quick] --out DIR [--workers N | --scheduler tcp://HOST:PORT] [--dpi D]
+    mgc reproduce [--quick] --output-dir DIR [--workers N | --scheduler tcp://HOST:PORT] [--dpi D]
                   [--sections KEY,...] [--store PATH.sqlite] [--no-progress]
 
 Writes ``DIR/report.md`` and ``DIR/report.html`` (one self-contained page, figures embedded),
@@ -24,7 +24,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="the quick presets (about a minute on 2 cores) instead of the "
                              "full studies (the default; tens of minutes); measured times in "
                              "benchmarks/results/reproduce.md and reproduce_full.md")
-    parser.add_argument("--out", required=True, metavar="DIR",
+    parser.add_argument("--output-dir", dest="out", required=True, metavar="DIR",
                         help="output folder (created if missing; only files an earlier report "
                              "wrote are overwritten)")
     where = parser.add_mutually_exclusive_group()
@@ -63,8 +63,8 @@ def run(args: argparse.Namespace) -> int:
     for title, c in claims:
         if c.held is not True:
             kind = "check" if c.kind == CHECK else ("paper" if c.kind == "paper" else "beyond")
-            print(f"  {c.verdict} ({kind}): {c.text} [{title}]"
-                  + (f" -- {c.why}" if c.why else ""))
+            cause = c.evidence_text if c.held is False else c.why  # why it failed / is open
+            print(f"  {c.verdict} ({kind}): {c.text} [{title}]" + (f" -- {cause}" if cause else ""))
     for f in res["failed_sections"]:
         print(f"mgc reproduce: {f}", file=sys.stderr)
     return 1 if (res["failed_sections"] or res["job_errors"]) else 0

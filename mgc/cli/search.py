@@ -1,4 +1,4 @@
-"""``mgc search --sizes 2x2x2,3x3x6 --objective greedy/opt [--exact | --strategy both] [--save DIR]``.
+"""``mgc search --sizes 2x2x2,3x3x6 --ratio greedy/opt [--exact | --strategy both] [--output-dir DIR]``.
 
 Sizes are checked before any work: a size that cannot be held in memory, or one above
 :data:`MAX_SEARCH_ENTRIES` quality entries (every candidate is solved exactly, by the ILP and
@@ -23,7 +23,7 @@ MAX_SEARCH_ENTRIES = 10_000
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sizes", default="2x2x2,2x2x4,3x3x6", metavar="KxMxN,...",
                         help="most robots x trajectories x targets, comma-separated (default 2x2x2,2x2x4,3x3x6)")
-    parser.add_argument("--objective", action="append", default=None, metavar="RATIO",
+    parser.add_argument("--ratio", dest="objective", action="append", default=None, metavar="RATIO",
                         help="greedy/opt, opt/lp, METHOD/opt, METHOD, or 'all' for every "
                              "registered method (repeatable; default: greedy/opt)")
     parser.add_argument("--exact", action="store_true",
@@ -50,7 +50,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--hypothesis-targeted", action="store_true",
                         help="add hypothesis' targeted phase (slower on small sizes)")
     parser.add_argument("--seed", type=int, default=0, help="the seed (default 0)")
-    parser.add_argument("--save", metavar="DIR", help="write each shrunk worst instance to DIR as an mgc-instance file")
+    parser.add_argument("--output-dir", dest="save", metavar="DIR", help="write each shrunk worst instance to DIR as an mgc-instance file")
     parser.add_argument("-o", "--output", metavar="FILE.json",
                         help="write the shrunk worst instance to FILE (one size and one objective)")
     parser.add_argument("--workers", "-j", type=int, default=None, metavar="N",
@@ -111,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
     if args.output is not None:
         check_output_path(args.output)
     if args.save is not None and os.path.lexists(args.save) and not os.path.isdir(args.save):
-        raise InvalidArgumentError("--save", args.save, "exists and is not a folder")
+        raise InvalidArgumentError("--output-dir", args.save, "exists and is not a folder")
     sizes = parse_sizes(args.sizes, max_entries=None if args.force else MAX_SEARCH_ENTRIES)
     objectives = _objectives(args.objective)
     if args.output and len(sizes) * len(objectives) != 1:

@@ -3,9 +3,9 @@
 Renders the maximum uncertainty-region area over true target positions ``[x, y, 0]`` for a
 camera whose pose is estimated at ``[0, 0, ALTITUDE]`` m, level, with ``±PIXELS`` pixel noise
 and the Section VII-A pose bounds (±5 cm, ±pi/18 yaw, ±pi/48 roll and pitch), for a stated
-camera (default 640x480 px, 60 degree horizontal field of view). The figure goes to ``--out``
+camera (default 640x480 px, 60 degree horizontal field of view). The figure goes to ``-o``
 in the format its extension names (.png, .pdf, .svg, .eps, .ps; ``--dpi`` for raster; default
-``sensing-map.png``; with ``--json`` and no ``--out`` no figure is written) and a summary is
+``sensing-map.png``; with ``--json`` and no ``-o`` no figure is written) and a summary is
 printed, or the whole grid as JSON with ``--json``. A bad extension is refused (exit 2) before
 any work.
 """
@@ -29,7 +29,7 @@ def _resolution(text: str) -> tuple[int, int]:
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", metavar="FILE", default=None,
+    parser.add_argument("-o", "--output", dest="out", metavar="FILE", default=None,
                         help="figure to write; the extension (.png, .pdf, .svg, .eps, .ps) "
                              "chooses the format (default: sensing-map.png, none with --json)")
     parser.add_argument("--dpi", type=float, default=None,

@@ -1,13 +1,13 @@
 """``mgc sweep CONFIG``: a grid of simulated trials on the study runner.
 
-    mgc sweep sweep.toml [--out TABLE.csv] [--store PATH.sqlite] [--workers N
+    mgc sweep sweep.toml [-o TABLE.csv] [--store PATH.sqlite] [--workers N
               | --scheduler tcp://HOST:PORT | --scheduler-file FILE] [--json] [--no-progress]
 
 CONFIG is a TOML or JSON file (see :mod:`mgc.sim.sweep`): ``trials``, ``seed``, a ``[base]``
 table of parameters and a ``[grid]`` table of lists. Every trial is checked before any runs;
 each finished trial is written to the SQLite store at once, so a killed sweep resumes where it
 stopped and a repeated one is answered from the store. Prints the mean of each grid point
-with its 95% confidence interval; ``--out`` writes the tidy table (one row per trial).
+with its 95% confidence interval; ``-o`` writes the tidy table (one row per trial).
 Exit status 0 when every trial ran, 1 when some failed (after writing and printing what
 finished, the failures named), 2 for bad input (before any work).
 """
@@ -22,7 +22,7 @@ HELP = "run a grid of simulated trials (TOML/JSON) on local processes or Dask; t
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("config", metavar="CONFIG", help="sweep file (.toml or .json)")
-    parser.add_argument("--out", metavar="TABLE.csv",
+    parser.add_argument("-o", "--output", dest="out", metavar="TABLE.csv",
                         help="write one row per trial (.csv, or .parquet with pyarrow)")
     parser.add_argument("--store", default=None, metavar="PATH.sqlite",
                         help="result store (default .mgc/studies.sqlite; 'none' for none)")
@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
 
     sweep = Sweep.from_file(args.config, force=args.force)  # every trial checked, before any work
     if args.out:
-        check_table_path(args.out, (".csv", ".parquet"), "--out")
+        check_table_path(args.out, (".csv", ".parquet"), "--output")
     if args.workers is not None:
         check_int("--workers", args.workers, minimum=0)
     store_path = args.store or DEFAULT_STORE

@@ -37,7 +37,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                              "robots: all (every DAG up to isomorphism), complete, empty, path, "
                              "star-in, star-out or mgc-network files; one row per graph, its worst "
                              "ratio beside the bound 1/(1 + alpha)")
-    parser.add_argument("--save", metavar="DIR", help="write each cell's worst instance to DIR")
+    parser.add_argument("--output-dir", dest="save", metavar="DIR", help="write each cell's worst instance to DIR")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--force", action="store_true",
                         help="take sizes above 10000 quality entries (k x m x n) too")

@@ -165,7 +165,7 @@ def reproduce(out_dir: str | os.PathLike[str], *, quick: bool = False,
         check_path(out.path / f"check.{fmt}", dpi=dpi)
     out.check(section_files(formats, chosen))
     if command is None:
-        command = (f"mgc reproduce{' --quick' if quick else ''} --out {out_dir}"
+        command = (f"mgc reproduce{' --quick' if quick else ''} --output-dir {out_dir}"
                    + (f" --sections {','.join(chosen)}" if sections is not None else ""))
     store_path = Path(store) if store is not None else out.path / STORE_NAME
     if store is None:

@@ -462,7 +462,7 @@ def fig1c(*, grid: int = 41, out: Path | None = None, formats=(".png", ".svg")
 
 def fig1c_document(out: str | Path, *, grid: int = 41, **_: Any) -> list[Path]:
     """``sensing_fig1c.png``, ``.svg`` and ``.json`` in ``out`` (the same as ``mgc
-    sensing-map --grid N --out FILE``)."""
+    sensing-map --grid N -o FILE``)."""
     out = Path(out)
     t0 = time.perf_counter()
     smap, written = fig1c(grid=grid, out=out / "sensing_fig1c")

@@ -226,3 +226,114 @@ def test_help_imports_only_the_standard_library():
             "{'numpy', 'scipy', 'matplotlib', 'highspy', 'cvxpy', 'dask'}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+# -- One vocabulary (mgc/cli/vocabulary.py; STYLE.md, convention 21) ------------------------
+
+from mgc.cli import vocabulary  # noqa: E402
+
+
+def _is_count(action) -> bool:
+    return action.type is int or isinstance(action, vocabulary.CountOrPlacement)
+
+
+_CHECK_VALUE = {
+    "count": _is_count,
+    "method": lambda a: a.type in (None, str) and a.nargs is None and "," not in (a.metavar or ""),
+    "methods": lambda a: a.type is None and a.nargs is None,
+    "file": lambda a: a.type is None and a.nargs is None and "DIR" not in (a.metavar or ""),
+    "folder": lambda a: a.type is None and a.metavar == "DIR",
+    "ratio": lambda a: a.type is None,
+}
+
+#: Where a word's flag takes another form of its value on purpose (and why).
+_VALUE_EXCEPTIONS = {
+    # import matrix: rows per robot of a 2-D matrix, one count or one per robot ("9,9,12")
+    (("mgc", "import", "matrix"), "--trajectories"),
+}
+
+
+def test_the_vocabulary_table_is_well_formed():
+    flags = [w.flag for w in vocabulary.WORDS]
+    assert len(flags) == len(set(flags))
+    assert set(_CHECK_VALUE) >= {w.value for w in vocabulary.WORDS}
+    for (path, old), new in vocabulary.ALIASES.items():
+        assert ("mgc", *path) in PARSERS, path
+        assert old != new
+
+
+@pytest.mark.parametrize("path", list(PARSERS), ids=[" ".join(p) for p in PARSERS])
+def test_every_flag_of_the_vocabulary_means_the_same_everywhere(path):
+    for action in _options(path):
+        old = getattr(action, "_old", {})
+        for flag in action.option_strings:
+            where = f"{' '.join(path)} {flag}"
+            if flag in old:  # an old spelling: an alias of the flag the table names
+                assert old[flag] in action.option_strings, where
+                continue
+            assert flag not in vocabulary.RETIRED, f"{where}: a retired spelling, not an alias"
+            try:
+                w = vocabulary.word(flag)
+            except KeyError:
+                continue
+            if (path, flag) in _VALUE_EXCEPTIONS:
+                continue
+            assert _CHECK_VALUE[w.value](action), f"{where}: must be {w.concept} ({w.meaning})"
+            if w.short and w.short in action.option_strings:
+                continue
+            if flag == "--output":
+                assert "-o" in action.option_strings, f"{where}: -o is --output's short form"
+        if "-o" in action.option_strings:
+            assert "--output" in action.option_strings, f"{' '.join(path)}: -o must be --output"
+
+
+@pytest.mark.parametrize("path, old", list(vocabulary.ALIASES),
+                         ids=[" ".join(p) + " " + o for p, o in vocabulary.ALIASES])
+def test_an_old_spelling_is_an_alias_with_one_deprecation_line(path, old, capsys):
+    new = vocabulary.ALIASES[(path, old)]
+    parser = build_parser()
+    action = dict(_walk(parser, ("mgc",)))[("mgc", *path)]._option_string_actions[old]
+    assert new in action.option_strings and action.dest == \
+        dict(_walk(parser, ("mgc",)))[("mgc", *path)]._option_string_actions[new].dest
+    # Call it as argparse would: one line on stderr, naming both spellings, and the value set.
+    import argparse as _argparse
+
+    ns = _argparse.Namespace()
+    value = None if action.nargs == 0 else ("3" if _is_count(action) else "x.csv")
+    action(parser, ns, value, old)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and old in err[0] and new in err[0] and "deprecated" in err[0]
+    action(parser, ns, value, new)
+    assert capsys.readouterr().err == ""
+
+
+def test_old_and_new_spellings_write_the_same_instance(tmp_path, capsys):
+    from mgc.cli import main
+
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert main(["generate", "geometric", "--k", "3", "--m", "4", "--n", "5", "--robots", "grid",
+                 "--targets", "clustered", "--seed", "1", "-o", str(a)]) == 0
+    err = capsys.readouterr().err
+    assert err.count("deprecated") == 5 and "--robot-placement grid" in err
+    assert main(["generate", "geometric", "--robots", "3", "--trajectories", "4", "--targets",
+                 "5", "--robot-placement", "grid", "--target-placement", "clustered",
+                 "--seed", "1", "-o", str(b)]) == 0
+    assert "deprecated" not in capsys.readouterr().err
+    assert a.read_bytes() == b.read_bytes()
+
+
+def test_a_count_that_is_neither_a_count_nor_a_layout_is_refused(capsys):
+    from mgc.cli import main
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["generate", "geometric", "--robots", "many", "--trajectories", "2",
+              "--targets", "2", "-o", "x.json"])
+    assert exit_.value.code == 2
+    assert "expected a count" in capsys.readouterr().err
+
+
+def test_the_guide_prints_the_vocabulary_table():
+    from pathlib import Path
+
+    guide = (Path(__file__).resolve().parents[2] / "docs" / "guide.md").read_text()
+    assert vocabulary.markdown_table() in guide

@@ -210,13 +210,13 @@ def test_hostile_input_path(tmp_path, capsys, kind, monkeypatch):
 
 OUTPUT_COMMANDS = {
     "solve -o": lambda inst, out: ["solve", inst, "-o", out],
-    "generate -o": lambda inst, out: ["generate", "random", "--k", "2", "--m", "2", "--n", "3",
+    "generate -o": lambda inst, out: ["generate", "random", "--robots", "2", "--trajectories", "2", "--targets", "3",
                                       "--seed", "1", "-o", out],
     "compare --table": lambda inst, out: ["compare", inst, "-m", "greedy", "-j", "0",
                                           "--store", "none", "--table", out],
     "theorem1 --plot": lambda inst, out: ["theorem1", "--alpha", "0.5", "--beta", "1",
                                           "--plot", out],
-    "sensing-map --out": lambda inst, out: ["sensing-map", "--grid", "3", "--out", out],
+    "sensing-map --out": lambda inst, out: ["sensing-map", "--grid", "3", "-o", out],
 }
 OUTPUTS = ["", "fifo", "/dev/null", "dir", "dir/", "loop", "missing-folder/x.json", "long-name",
            "socket"]
@@ -272,10 +272,10 @@ ARGUMENTS = [
     ("compare-workers-huge", lambda t: ["compare", "{inst}", "--store", "none", "-j", "x"]),
     ("search-sizes-huge", lambda t: ["search", "--sizes", "100000x100000x100000"]),
     ("search-sizes-garbage", lambda t: ["search", "--sizes", "2x2"]),
-    ("search-save-existing-file", lambda t: ["search", "--sizes", "2x2x2", "--save", "{inst}"]),
+    ("search-save-existing-file", lambda t: ["search", "--sizes", "2x2x2", "--output-dir", "{inst}"]),
     ("search-output-fifo", lambda t: ["search", "--sizes", "2x2x2", "-o", _special("fifo", t)]),
-    ("sensing-map-unknown-format", lambda t: ["sensing-map", "--grid", "3", "--out", str(t / "m.xyz")]),
-    ("generate-name-invalid-utf8", lambda t: ["generate", "random", "--k", "2", "--m", "2", "--n", "2",
+    ("sensing-map-unknown-format", lambda t: ["sensing-map", "--grid", "3", "-o", str(t / "m.xyz")]),
+    ("generate-name-invalid-utf8", lambda t: ["generate", "random", "--robots", "2", "--trajectories", "2", "--targets", "2",
                                               "-o", str(t / "g.json"), "--name", "a\udcff"]),
     ("solve-option-garbage", lambda t: ["solve", "{inst}", "--option", "=="]),
     ("solve-time-limit-nan", lambda t: ["solve", "{inst}", "-m", "ilp", "--time-limit", "nan"]),
@@ -478,8 +478,8 @@ def test_hostile_positions_are_one_line(tmp_path, capsys, rows):
     """Issue 20: positions of 1e300 crashed import's KD-tree (exit 3)."""
     (tmp_path / "r.csv").write_text(rows)
     (tmp_path / "t.csv").write_text("x,y\n1,1\n0,1\n")
-    code, _, err = _run(["import", "positions", "--robots", str(tmp_path / "r.csv"), "--targets",
-                         str(tmp_path / "t.csv"), "--m", "3", "-o", str(tmp_path / "o.json")], capsys)
+    code, _, err = _run(["import", "positions", "--robot-positions", str(tmp_path / "r.csv"), "--target-positions",
+                         str(tmp_path / "t.csv"), "--trajectories", "3", "-o", str(tmp_path / "o.json")], capsys)
     _assert_clean(code, err)
     assert "coordinate" in err and "r.csv: line" in err
 
@@ -490,7 +490,7 @@ def test_an_overflow_warning_is_one_line(tmp_path, capsys):
 
     with warnings.catch_warnings():
         warnings.simplefilter("always")
-        code, _, err = _run(["generate", "geometric", "--k", "2", "--m", "3", "--n", "4",
+        code, _, err = _run(["generate", "geometric", "--robots", "2", "--trajectories", "3", "--targets", "4",
                              "--altitude", "1e300", "--seed", "1", "-o", str(tmp_path / "g.json")],
                             capsys)
     assert code == 0 and len(err.strip().splitlines()) <= 1, err
@@ -502,17 +502,17 @@ LIMITS = [
                              "--plot", str(t / "p.png"), "--dpi", "20000"], "dpi"),
     ("dpi-5", lambda t: ["compare", "{inst}", "-m", "greedy", "-j", "0", "--store", "none",
                          "--plot", str(t / "p.png"), "--dpi", "5"], "dpi"),
-    ("dpi-1e308", lambda t: ["sensing-map", "--grid", "3", "--out", str(t / "m.png"),
+    ("dpi-1e308", lambda t: ["sensing-map", "--grid", "3", "-o", str(t / "m.png"),
                              "--dpi", "1e308"], "dpi"),
     ("theorem1-dpi-20000", lambda t: ["theorem1", "--alpha", "0.5", "--beta", "1", "--plot",
                                       str(t / "t.png"), "--dpi", "20000"], "dpi"),
     ("search-100x100x100", lambda t: ["search", "--sizes", "100x100x100"], "--force"),
     ("search-zero-robots", lambda t: ["search", "--sizes", "0x2x2"], ">= 1"),
     ("worst-50x50x50", lambda t: ["worst", "--sizes", "50x50x50"], "--force"),
-    ("generate-1e8-trajectories", lambda t: ["generate", "random", "--k", "1", "--m", "100000000",
-                                             "--n", "1", "-o", str(t / "g.json")], "--force"),
-    ("generate-1e10-trajectories", lambda t: ["generate", "random", "--k", "100000", "--m",
-                                              "100000", "--n", "1", "-o", str(t / "g.json")],
+    ("generate-1e8-trajectories", lambda t: ["generate", "random", "--robots", "1", "--trajectories", "100000000",
+                                             "--targets", "1", "-o", str(t / "g.json")], "--force"),
+    ("generate-1e10-trajectories", lambda t: ["generate", "random", "--robots", "100000", "--trajectories",
+                                              "100000", "--targets", "1", "-o", str(t / "g.json")],
      "--force"),
     ("verify-enumerate-1e9", lambda t: ["verify", "{result}", "{inst}", "--enumerate",
                                         "1000000000"], "--enumerate"),
@@ -598,7 +598,7 @@ def test_a_full_disk_keeps_the_old_file_and_is_one_line(tmp_path):
     code = ("import resource, sys\n"
             "resource.setrlimit(resource.RLIMIT_FSIZE, (4096, resource.RLIM_INFINITY))\n"
             "from mgc.cli import main\n"
-            "sys.exit(main(['generate', 'random', '--k', '20', '--m', '20', '--n', '200',"
+            "sys.exit(main(['generate', 'random', '--robots', '20', '--trajectories', '20', '--targets', '200',"
             " '--seed', '1', '-o', sys.argv[1]]))\n")
     proc = subprocess.run([sys.executable, "-c", code, str(out)], capture_output=True, text=True,
                           timeout=120)

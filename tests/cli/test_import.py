@@ -27,8 +27,8 @@ def positions(tmp_path):
 def test_positions_with_generator_options(tmp_path, positions, capsys):
     robots, targets = positions
     out = tmp_path / "i.json.gz"
-    assert main(["import", "positions", "--robots", str(robots), "--targets", str(targets),
-                 "--m", "9", "--quality", "linear", "--radius", "2.5", "-o", str(out),
+    assert main(["import", "positions", "--robot-positions", str(robots), "--target-positions", str(targets),
+                 "--trajectories", "9", "--quality", "linear", "--radius", "2.5", "-o", str(out),
                  "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     inst = mgc.load(out)
@@ -37,8 +37,8 @@ def test_positions_with_generator_options(tmp_path, positions, capsys):
     assert inst.meta["parameters"]["quality"] == "linear"
     # the same files and options write the same bytes
     again = tmp_path / "again.json.gz"
-    assert main(["import", "positions", "--robots", str(robots), "--targets", str(targets),
-                 "--m", "9", "--quality", "linear", "--radius", "2.5", "-o", str(again)]) == 0
+    assert main(["import", "positions", "--robot-positions", str(robots), "--target-positions", str(targets),
+                 "--trajectories", "9", "--quality", "linear", "--radius", "2.5", "-o", str(again)]) == 0
     assert again.read_bytes() == out.read_bytes()
 
 
@@ -56,11 +56,11 @@ def test_matrix(tmp_path, capsys):
     (["matrix", "{d}/q.npy"], "--trajectories M"),
     (["matrix", "{d}/missing.npy", "--trajectories", "1"], "missing.npy"),
     (["matrix", "{d}/q.npy", "--trajectories", "x"], "trajectories = 'x'"),
-    (["positions", "--robots", "{d}/bad.csv", "--targets", "{d}/bad.csv", "--m", "9"],
+    (["positions", "--robot-positions", "{d}/bad.csv", "--target-positions", "{d}/bad.csv", "--trajectories", "9"],
      "bad.csv: line 3, column 'y' = 'north': not a number"),
-    (["positions", "--robots", "{d}/bad.csv", "--targets", "{d}/bad.csv", "--m", "9",
+    (["positions", "--robot-positions", "{d}/bad.csv", "--target-positions", "{d}/bad.csv", "--trajectories", "9",
       "--motion", "spiral"], "invalid choice: 'spiral'"),
-    (["positions", "--robots", "{d}", "--targets", "{d}/bad.csv", "--m", "9"], "directory"),
+    (["positions", "--robot-positions", "{d}", "--target-positions", "{d}/bad.csv", "--trajectories", "9"], "directory"),
 ])
 def test_bad_input_is_one_line_exit_2(tmp_path, argv, words, capsys):
     np.save(tmp_path / "q.npy", np.ones((4, 2)))

@@ -14,8 +14,8 @@ from mgc.search import Objective
 @pytest.mark.slow
 def test_cli_search(tmp_path, capsys):
     out = tmp_path / "cx"
-    assert main(["search", "--sizes", "2x2x2", "--objective", "greedy/opt,opt/lp", "--solves", "300",
-                 "--save", str(out), "--json", "--no-progress"]) == 0
+    assert main(["search", "--sizes", "2x2x2", "--ratio", "greedy/opt,opt/lp", "--solves", "300",
+                 "--output-dir", str(out), "--json", "--no-progress"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert [s["objective"] for s in doc["searches"]] == ["greedy/opt", "opt/lp"]
     assert doc["violations"] == []
@@ -35,13 +35,13 @@ def test_cli_search(tmp_path, capsys):
 @pytest.mark.slow
 def test_cli_search_exact(tmp_path, capsys):
     out = tmp_path / "lp.json"
-    assert main(["search", "--exact", "--sizes", "2x2x4", "--objective", "opt/lp", "--levels", "1",
+    assert main(["search", "--exact", "--sizes", "2x2x4", "--ratio", "opt/lp", "--levels", "1",
                  "--no-progress", "-o", str(out)]) == 0
     text = capsys.readouterr().out
     assert "infimum" in text and "exhaustive" in text and "0.750000" in text
     inst = mgc.load(out)
     assert inst.meta["exact"]["proof"] == "guarantee" and inst.meta["ratio"] == 0.75
-    assert main(["search", "--exact", "--sizes", "2x2x2", "--objective", "local-search/opt",
+    assert main(["search", "--exact", "--sizes", "2x2x2", "--ratio", "local-search/opt",
                  "--json", "--no-progress"]) == 0
     rec = json.loads(capsys.readouterr().out)["searches"][0]
     assert rec["exact"]["proof"] == "guarantee" and rec["shrunk_ratio"] == 0.5
@@ -49,9 +49,9 @@ def test_cli_search_exact(tmp_path, capsys):
 
 @pytest.mark.parametrize("args, message", [
     (["--sizes", "2x2"], "KxMxN"), (["--sizes", "0x2x2"], "k"),
-    (["--objective", "bogus"], "unknown method"), (["--density", "2"], "density"),
+    (["--ratio", "bogus"], "unknown method"), (["--density", "2"], "density"),
     (["--quality", "bad"], "quality"), (["--max-structures", "5"], "needs --exact"),
-    (["--exact", "--objective", "best/opt"], "no exact adversary"),
+    (["--exact", "--ratio", "best/opt"], "no exact adversary"),
 ])
 def test_cli_search_bad_arguments(args, message, capsys):
     assert main(["search", "--solves", "10", "--no-progress", *args]) == 2
@@ -88,7 +88,7 @@ def test_cli_search_interrupted_keeps_the_finished_searches(tmp_path, monkeypatc
     monkeypatch.setattr(search_module, "search",
                         _failing_second(search_module, "search", KeyboardInterrupt()))
     out = tmp_path / "cx"
-    code = main(["search", "--sizes", "2x2x2,2x2x3", "--solves", "200", "--save", str(out),
+    code = main(["search", "--sizes", "2x2x2,2x2x3", "--solves", "200", "--output-dir", str(out),
                  "--no-progress"])
     captured = capsys.readouterr()
     assert code == 130
@@ -124,7 +124,7 @@ def test_cli_search_a_failed_search_exits_1_after_the_others(tmp_path, monkeypat
 
     monkeypatch.setattr(search_module, "search", _failing_second(search_module, "search", exc))
     out = tmp_path / "cx"
-    code = main(["search", "--sizes", "2x2x2,2x2x3,2x2x4", "--solves", "200", "--save", str(out),
+    code = main(["search", "--sizes", "2x2x2,2x2x3,2x2x4", "--solves", "200", "--output-dir", str(out),
                  "--no-progress"])
     captured = capsys.readouterr()
     assert code == 1

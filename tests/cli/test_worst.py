@@ -10,7 +10,7 @@ from mgc.cli import main
 
 def test_cli_worst(tmp_path, capsys):
     assert main(["worst", "--sizes", "2x2x2", "--methods", "greedy,local-search", "--levels", "1",
-                 "--save", str(tmp_path)]) == 0
+                 "--output-dir", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "greedy/opt" in out and "local-search/opt" in out and "proven (guarantee)" in out
     saved = sorted(p.name for p in tmp_path.iterdir())
@@ -49,7 +49,7 @@ def test_cli_worst_a_failed_cell_exits_1_after_the_others(tmp_path, monkeypatch,
 
 def test_cli_worst_graphs(tmp_path, capsys):
     assert main(["worst", "--methods", "info-greedy", "--graphs", "star-in,empty", "--sizes", "3x2x3",
-                 "--levels", "1", "--solves", "300", "--save", str(tmp_path)]) == 0
+                 "--levels", "1", "--solves", "300", "--output-dir", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "0>2 1>2" in out and "(none)" in out and "proven (guarantee)" in out
     assert len(list(tmp_path.iterdir())) == 2

@@ -14,7 +14,7 @@ from mgc.generators import geometric
 
 def test_writes_the_same_bytes_as_the_library(tmp_path, capsys):
     out = tmp_path / "g.json"
-    assert main(["generate", "geometric", "--k", "8", "--m", "9", "--n", "50", "--radius", "2",
+    assert main(["generate", "geometric", "--robots", "8", "--trajectories", "9", "--targets", "50", "--radius", "2",
                  "--seed", "1", "-o", str(out)]) == 0
     assert "8 robots, 72 trajectories, 50 targets" in capsys.readouterr().out
     ref = tmp_path / "ref.json"
@@ -26,7 +26,7 @@ def test_same_command_same_bytes_gzip(tmp_path, capsys):
     files = []
     for name in ("a.json.gz", "b.json.gz"):
         path = tmp_path / name
-        assert main(["generate", "random", "--k", "3", "--m", "2", "--n", "9", "--density",
+        assert main(["generate", "random", "--robots", "3", "--trajectories", "2", "--targets", "9", "--density",
                      "0.5", "--no-weighted", "--seed", "4", "-o", str(path)]) == 0
         files.append(path.read_bytes())
     assert files[0] == files[1]
@@ -36,7 +36,7 @@ def test_same_command_same_bytes_gzip(tmp_path, capsys):
 
 def test_list_options_and_json_summary(tmp_path, capsys):
     path = tmp_path / "t.json"
-    assert main(["generate", "geometric", "--k", "2", "--m", "6", "--n", "5", "--altitudes",
+    assert main(["generate", "geometric", "--robots", "2", "--trajectories", "6", "--targets", "5", "--altitudes",
                  "2,4", "--decimals", "none", "--seed", "0", "-o", str(path), "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["trajectories"] == 12 and summary["seed"] == 0
@@ -56,7 +56,7 @@ def test_drawn_seed_is_printed_and_reproduces(tmp_path, capsys):
 
 @pytest.mark.parametrize("kind, option", [("random", "--density"), ("geometric", "--motion"),
                                           ("weighted-trap", "--eps"),
-                                          ("unweighted-trap", "--robots"), ("lp-gap", "--k")])
+                                          ("unweighted-trap", "--robots"), ("lp-gap", "--robots")])
 def test_help_per_kind_lists_its_options(kind, option, capsys):
     with pytest.raises(SystemExit) as info:
         main(["generate", kind, "--help"])
@@ -66,10 +66,10 @@ def test_help_per_kind_lists_its_options(kind, option, capsys):
 
 
 @pytest.mark.parametrize("argv, words", [
-    (["generate", "random", "--k", "2", "--m", "2", "--n", "3", "--density", "1.5"], "density"),
+    (["generate", "random", "--robots", "2", "--trajectories", "2", "--targets", "3", "--density", "1.5"], "density"),
     (["generate", "weighted-trap", "--eps", "0"], "eps"),
-    (["generate", "geometric", "--k", "2", "--m", "9", "--n", "3", "--motion", "grid4"], "m = 9"),
-    (["generate", "lp-gap", "--k", "9"], "k = 9"),
+    (["generate", "geometric", "--robots", "2", "--trajectories", "9", "--targets", "3", "--motion", "grid4"], "m = 9"),
+    (["generate", "lp-gap", "--robots", "9"], "k = 9"),
 ])
 def test_bad_parameters_exit_2_with_one_line(argv, words, tmp_path, capsys):
     assert main(argv + ["-o", str(tmp_path / "x.json")]) == 2
@@ -80,10 +80,10 @@ def test_bad_parameters_exit_2_with_one_line(argv, words, tmp_path, capsys):
 
 @pytest.mark.parametrize("argv", [
     ["generate", "spiral", "-o", "x.json"],
-    ["generate", "random", "--k", "2", "--m", "2", "-o", "x.json"],
-    ["generate", "lp-gap", "--k", "two", "-o", "x.json"],
+    ["generate", "random", "--robots", "2", "--trajectories", "2", "-o", "x.json"],
+    ["generate", "lp-gap", "--robots", "two", "-o", "x.json"],
     ["generate", "lp-gap", "--seed", "-3", "-o", "x.json"],
-    ["generate", "geometric", "--k", "1", "--m", "1", "--n", "1", "--targets", "gauss",
+    ["generate", "geometric", "--robots", "1", "--trajectories", "1", "--targets", "1", "--target-placement", "gauss",
      "-o", "x.json"],
 ])
 def test_usage_errors_exit_2(argv, capsys):

@@ -151,11 +151,11 @@ def test_two_runs_into_one_folder_at_once_both_land_in_the_manifest(tmp_path, ti
 def test_cli_refuses_bad_output_in_one_line(tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
-    p = subprocess.run([sys.executable, "-m", "mgc", "reproduce", "--quick", "--out", str(f)],
+    p = subprocess.run([sys.executable, "-m", "mgc", "reproduce", "--quick", "--output-dir", str(f)],
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and p.stderr.count("\n") == 1 and "not a directory" in p.stderr
     assert f.read_text() == "x"
-    p = subprocess.run([sys.executable, "-m", "mgc", "reproduce", "--out", str(tmp_path / "o"),
+    p = subprocess.run([sys.executable, "-m", "mgc", "reproduce", "--output-dir", str(tmp_path / "o"),
                         "--dpi", "0"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "dpi" in p.stderr
     assert not (tmp_path / "o" / "report.md").exists()
@@ -166,7 +166,7 @@ def test_empty_sections_are_bad_input_in_one_line(tmp_path, capsys):
     from mgc.cli import main
 
     for empty in (",", " , ", ""):
-        assert main(["reproduce", "--quick", "--out", str(tmp_path / "o"), "--sections",
+        assert main(["reproduce", "--quick", "--output-dir", str(tmp_path / "o"), "--sections",
                      empty]) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and "--sections" in err and "names no section" in err

@@ -12,7 +12,7 @@ from mgc.cli import main
 @pytest.mark.slow
 def test_writes_png_and_summary(tmp_path, capsys):
     out = tmp_path / "fig1c.png"
-    assert main(["sensing-map", "--out", str(out), "--grid", "5"]) == 0
+    assert main(["sensing-map", "-o", str(out), "--grid", "5"]) == 0
     assert out.read_bytes()[:4] == b"\x89PNG"
     text = capsys.readouterr().out
     assert "640x480" in text and "m^2" in text and str(out) in text
@@ -47,17 +47,17 @@ def test_bad_values_are_one_line_and_exit_2(argv, needle, capsys):
 @pytest.mark.slow
 def test_vector_output_and_dpi(tmp_path, capsys):
     pdf, lo, hi = tmp_path / "m.pdf", tmp_path / "lo.png", tmp_path / "hi.png"
-    assert main(["sensing-map", "--out", str(pdf), "--grid", "4"]) == 0
+    assert main(["sensing-map", "-o", str(pdf), "--grid", "4"]) == 0
     assert pdf.read_bytes()[:5] == b"%PDF-"
-    assert main(["sensing-map", "--out", str(lo), "--grid", "4", "--dpi", "40"]) == 0
-    assert main(["sensing-map", "--out", str(hi), "--grid", "4", "--dpi", "160"]) == 0
+    assert main(["sensing-map", "-o", str(lo), "--grid", "4", "--dpi", "40"]) == 0
+    assert main(["sensing-map", "-o", str(hi), "--grid", "4", "--dpi", "160"]) == 0
     assert hi.stat().st_size > 2 * lo.stat().st_size
     capsys.readouterr()
 
 
 @pytest.mark.parametrize("argv,needle", [
-    (["--out", "map.jpg"], "extension"), (["--out", "m.png", "--dpi", "-1"], "dpi"),
-    (["--json", "--dpi", "100"], "--dpi"), (["--out", "nodir/m.png"], "folder"),
+    (["-o", "map.jpg"], "extension"), (["-o", "m.png", "--dpi", "-1"], "dpi"),
+    (["--json", "--dpi", "100"], "--dpi"), (["-o", "nodir/m.png"], "folder"),
 ])
 def test_bad_figure_arguments_exit_2_before_work(argv, needle, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)

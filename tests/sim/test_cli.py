@@ -104,12 +104,13 @@ def test_missing_config_file(capsys):
 
 
 def test_the_readme_trial(capsys):
-    """The README quotes this trial's mean (8 robots, greedy, 0.5 m/s, seed 0)."""
+    """The guide (docs/guide.md, Simulation) quotes this trial's mean (8 robots, greedy,
+    0.5 m/s, seed 0)."""
     assert main(["simulate", "--robots", "8", "--targets", "50", "--max-target-speed", "0.5",
                  "--planner", "greedy", "--seed", "0", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert round(doc["summary"]["mean_tracked"], 3) == 23.175
-    assert "mean tracked 23.175 of 50" in (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    assert "mean tracked 23.175 of 50" in (Path(__file__).resolve().parents[2] / "docs" / "guide.md").read_text()
 
 
 @pytest.mark.parametrize("command", ["simulate", "sweep"])

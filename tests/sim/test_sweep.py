@@ -111,7 +111,7 @@ def test_sweep_cli_table_and_json(tmp_path, capsys):
     cfg = tmp_path / "s.json"
     cfg.write_text(json.dumps(SMALL))
     out, store = tmp_path / "rows.csv", tmp_path / "s.sqlite"
-    assert main(["sweep", str(cfg), "--workers", "0", "--store", str(store), "--out", str(out),
+    assert main(["sweep", str(cfg), "--workers", "0", "--store", str(store), "-o", str(out),
                  "--no-progress"]) == 0
     text = capsys.readouterr().out
     assert "mean tracked [95% CI]" in text and "8 trials: 8 computed" in text
@@ -120,7 +120,7 @@ def test_sweep_cli_table_and_json(tmp_path, capsys):
     assert main(["sweep", str(cfg), "--store", str(store), "--json", "--no-progress"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["from_store"] == 8 and doc["computed"] == 0 and len(doc["points"]) == 4
-    assert main(["sweep", str(cfg), "--out", str(tmp_path / "x.txt")]) == 2
+    assert main(["sweep", str(cfg), "-o", str(tmp_path / "x.txt")]) == 2
     assert main(["sweep", str(cfg), "--workers", "-1"]) == 2
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"grid": {"robots": [0]}}))
@@ -205,7 +205,7 @@ def test_a_failed_trial_makes_the_sweep_exit_1_after_writing_what_finished(tmp_p
         cfg.write_text(json.dumps({"trials": 2, "seed": 7, "base": {"rounds": 2, "targets": 5},
                                    "grid": {"planner": ["stay", "fails-on-seed-8"]}}))
         out = tmp_path / "rows.csv"
-        assert main(["sweep", str(cfg), "--workers", "0", "--store", "none", "--out", str(out),
+        assert main(["sweep", str(cfg), "--workers", "0", "--store", "none", "-o", str(out),
                      "--no-progress"]) == 1
         text = capsys.readouterr().out
         assert "1 errors" in text and "this planner fails on seed 8" in text
