@@ -201,6 +201,7 @@ def test_cli(tmp_path, inst, honest, capsys):
     assert main(["verify", str(good), str(inst_path)]) == 0
     out = capsys.readouterr().out
     assert "PASS" in out and "verified" in out
+    assert out.rstrip().splitlines()[-1].startswith("verified: ")
     assert main(["verify", str(good), str(inst_path), "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["ok"] is True and doc["method"] == "best"
@@ -268,7 +269,10 @@ def test_cli_reports_a_hash_mismatch_and_a_false_claim(tmp_path, inst, capsys):
     edited.write_text(json.dumps(doc))
     assert main(["verify", str(edited), str(inst_path), "--enumerate", "0"]) == 1
     out = capsys.readouterr().out
-    assert "FAIL  optimal" in out and "verification FAILED" in out
+    status_line = next(line for line in out.splitlines() if "its status optimal holds" in line)
+    assert status_line.startswith("FAIL") and "optimal: " in status_line
+    last = out.rstrip().splitlines()[-1]
+    assert last.startswith("verification FAILED: ") and "status" in last.split(";")[0]
     # an old (version-1) file still loads and verifies, saying the hash was not compared
     doc = json.loads(good.read_text())
     doc["version"] = 1
@@ -276,7 +280,7 @@ def test_cli_reports_a_hash_mismatch_and_a_false_claim(tmp_path, inst, capsys):
     old = tmp_path / "old.json"
     old.write_text(json.dumps(doc))
     assert main(["verify", str(old), str(inst_path)]) == 0
-    assert "SKIP  instance" in capsys.readouterr().out
+    assert "SKIP  it solves this instance: instance: " in capsys.readouterr().out
     assert main(["verify", str(old), str(inst_path), "--strict"]) == 1
     capsys.readouterr()
 

@@ -24,14 +24,69 @@ NAME = "compare"
 HELP = "run several methods on instance files; objective, bound, ratio to the best known, time"
 
 
+#: ``--time-limit``'s default, seconds per job: one ``ilp`` job on ``instances/geometric/``
+#: ran 211 s without it (issue 25); at the limit an exact method keeps its incumbent and bound.
+DEFAULT_TIME_LIMIT = 60.0
+
+#: Without a terminal, a progress line on stderr at most this often (and one at the end).
+PROGRESS_SECONDS = 10.0
+
+
+def _time_limit(text: str) -> float | None:
+    if text.strip().lower() in ("none", "inf"):
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds or 'none', got {text!r}") from None
+    return value  # the library checks the value (time_limit = -1: must be > 0)
+
+
+def _where(store_path: str) -> str:
+    """Where the store is, said in full (``none``: no store)."""
+    import os
+
+    return "none (nothing kept)" if store_path == "none" else os.path.abspath(store_path)
+
+
+def _progress(off: bool):
+    """The runner's progress: False with ``--no-progress``; a bar on a terminal (True); else a
+    callback printing one line on stderr at most every :data:`PROGRESS_SECONDS` s and at the
+    end, so a log or CI shows that the run moves."""
+    import sys
+    import time
+
+    if off:
+        return False
+    if sys.stderr.isatty():
+        return True
+    state = {"done": 0, "failed": 0, "start": time.monotonic(), "last": time.monotonic()}
+
+    def line(outcome) -> None:
+        now = time.monotonic()
+        if outcome is not None:
+            state["done"] += 1
+            state["failed"] += not outcome.ok
+            if now - state["last"] < PROGRESS_SECONDS:
+                return
+        elif not state["done"]:
+            return  # nothing ran (refused before any job): no line
+        state["last"] = now
+        print(f"mgc compare: {state['done']} jobs finished ({state['failed']} errors) in "
+              f"{now - state['start']:.0f} s" + (", done" if outcome is None else ""),
+              file=sys.stderr, flush=True)
+    return line
+
+
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="+", metavar="FILE",
                         help="mgc-instance files, or directories: the *.json and *.json.gz "
                              "instance files under them, in path order")
     parser.add_argument("--methods", "-m", default="greedy,lazy-greedy,ilp,lp",
                         help="comma-separated method names (default greedy,lazy-greedy,ilp,lp)")
-    parser.add_argument("--time-limit", type=float, default=None, metavar="S",
-                        help="seconds per solve (exact methods report incumbent and bound)")
+    parser.add_argument("--time-limit", type=_time_limit, default=DEFAULT_TIME_LIMIT, metavar="S",
+                        help="seconds per solve, 'none' for no limit; exact methods at the limit "
+                             f"report their incumbent and bound (default {DEFAULT_TIME_LIMIT:g})")
     parser.add_argument("--option", action="append", default=[], metavar="METHOD:KEY=VALUE",
                         help="an option of one method, VALUE parsed as JSON if it can be (repeatable)")
     parser.add_argument("--workers", "-j", type=int, default=None, metavar="N",
@@ -58,7 +113,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-files", type=int, default=None, metavar="N",
                         help="compare at most N instance files (default 1000; the folders "
                              "given are counted before any file is read)")
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="no progress (a bar on a terminal, else a line on stderr every "
+                             f"{PROGRESS_SECONDS:g} s and at the end)")
 
 
 def _method_options(pairs: list[str]) -> dict:
@@ -119,7 +176,7 @@ def run(args: argparse.Namespace) -> int:
                          options=_method_options(args.option), workers=args.workers,
                          scheduler=args.scheduler, scheduler_file=args.scheduler_file,
                          solutions=args.solutions, retry_errors=args.retry_errors,
-                         progress=not args.no_progress, max_files=max_files)
+                         progress=_progress(args.no_progress), max_files=max_files)
     finally:
         store.close()
     if args.table:
@@ -140,7 +197,7 @@ def run(args: argparse.Namespace) -> int:
                           "seconds": report.seconds,
                           "inconsistencies": report.inconsistencies,
                           "rechecked": report.rechecked, "skipped": report.skipped,
-                          "plot": args.plot}, allow_nan=False))
+                          "plot": args.plot, "store": _where(store_path)}, allow_nan=False))
     elif args.csv:
         sys.stdout.write(table_text(report.rows))
     else:
@@ -172,5 +229,6 @@ def run(args: argparse.Namespace) -> int:
         again = (f" ({report.recomputed} of them stored rows that failed their check)"
                  if report.recomputed else "")
         print(f"{len(report.rows)} jobs: {report.computed} computed{again}, {report.from_store} "
-              f"from the store, {report.errors} errors{failed}, {report.seconds:.2f} s")
+              f"from the store, {report.errors} errors{failed}, {report.seconds:.2f} s; "
+              f"store: {_where(store_path)}")
     return 1 if report.errors else 0  # a job failed: exit 1 after writing what finished

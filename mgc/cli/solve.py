@@ -91,8 +91,43 @@ def run(args: argparse.Namespace) -> int:
                            "content_hash": instance.content_hash}
         print(json.dumps(doc, allow_nan=False))
     else:
-        label = instance.name or args.file
-        print(f"instance     {label}: {instance.n_robots} robots, {instance.n_candidates} "
-              f"trajectories, {instance.n_targets} targets")
-        print(result.summary())
+        print(text(result, instance.name or args.file, instance))
     return 0
+
+
+def text(result, label: str, instance) -> str:
+    """``mgc solve``'s human-readable answer: the result's fields, the gap said in words (to
+    the result's own proven upper bound, which is not the optimum unless the status is
+    optimal) and the assignment labelled (robot j's trajectory, both counted from 0)."""
+    def num(v):
+        return "-" if v is None else f"{v:.10g}"
+
+    gap, status = result.gap, result.status.value
+    if gap is None:
+        gap_text = "- (no upper bound to measure it against)"
+    elif status == "optimal":
+        gap_text = "0: the objective meets the upper bound, so it is the optimum"
+        if gap > 0:
+            gap_text += f" (relative difference {gap:.1e}, within the 1e-9 tolerance)"
+    else:
+        gap_text = (f"{100 * gap:.4g}% = (upper bound - objective) / upper bound: the optimum "
+                    f"lies between the two, so this answer is at most {100 * gap:.4g}% below it "
+                    f"(the bound is this method's own, not the optimum)")
+    assignment = "-" if result.assignment is None else (
+        " ".join(map(str, result.assignment))
+        + "  (robot j's trajectory, j = 0, 1, ...; both counted from 0)")
+    rows = [
+        ("instance", f"{label}: {instance.n_robots} robots, {instance.n_candidates} "
+                     f"trajectories, {instance.n_targets} targets"),
+        ("method", result.method),
+        ("status", status + (f" ({result.limit} limit)" if result.limit else "")),
+        ("objective", num(result.objective)),
+        ("upper bound", num(result.bound) + (" (proven: the optimum is at most this)"
+                                             if result.bound is not None else "")),
+        ("gap", gap_text),
+        ("assignment", assignment),
+        ("seconds", f"{result.seconds:.4g}"),
+        ("message", result.message or "-"),
+    ]
+    width = max(len(k) for k, _ in rows)
+    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)

@@ -78,5 +78,52 @@ def run(args: argparse.Namespace) -> int:
         print(f"result    {args.result}: {result.method}, {result.status.value}")
         print(f"instance  {args.instance}: {instance.n_robots} robots, {instance.n_candidates} "
               f"trajectories, {instance.n_targets} targets")
-        print(report.summary())
+        print(text(report, result))
     return 0 if report.ok else EXIT_FAILED
+
+
+#: The claims a result makes, and the checks of :func:`mgc.verify.verify` that decide each.
+CLAIMS = (
+    ("instance", "it solves this instance", ("instance",)),
+    ("assignment", "its assignment is feasible and worth its objective", ("feasible", "objective")),
+    ("bound", "its upper bound is >= the optimum", ("bound >= objective", "certificate",
+                                                     "bound proven")),
+    ("status", "its status holds", ("status", "optimal")),
+)
+
+
+def text(report, result) -> str:
+    """``mgc verify``'s answer: one verdict per claim of the result (PASS when every check of
+    it passed, FAIL when one failed, with that check's words; SKIP when none could be carried
+    out), then one final line."""
+    by_name = {c.name: c for c in report.checks}
+    claims = [(key, words, [by_name[n] for n in names if n in by_name])
+              for key, words, names in CLAIMS]
+    known = {n for _, _, names in CLAIMS for n in names}
+    claims += [(c.name, c.name, [c]) for c in report.checks if c.name not in known]
+    status = result.status.value
+    lines, failed = [], []
+    for key, words, checks in claims:
+        if not checks:
+            continue
+        if key == "status":
+            words = f"its status {status} holds"
+        bad = [c for c in checks if c.passed is False]
+        done = [c for c in checks if c.passed is True]
+        verdict = "FAIL" if bad else ("PASS" if done else "SKIP")
+        evidence = "; ".join(f"{c.name}: {c.detail}" for c in (bad or done or checks))
+        if bad:
+            failed.append(key)
+        lines.append(f"{verdict}  {words}: {evidence}")
+    ratio = report.certified_ratio
+    tail = "" if ratio is None else (f"; certified ratio objective / proven bound = {ratio:.9g} "
+                                     f"(proven bound {report.proven_bound:.10g} from "
+                                     f"{report.proven_by})")
+    skipped = f", {len(report.skipped)} check(s) not carried out" if report.skipped else ""
+    if report.ok:
+        final = f"verified: every claim of the result holds{skipped}{tail}"
+    else:
+        final = (f"verification FAILED: {', '.join(failed) or 'a check'} not verified"
+                 + (f"{skipped} (--strict counts them as failures)" if report.strict and skipped
+                    else skipped) + tail)
+    return "\n".join(lines + [final])

@@ -437,13 +437,14 @@ def test_hostile_result_edits_fail_verification(tmp_path, capsys, edit):
     result, inst = _result_file(tmp_path, capsys, **edit)
     code, out, err = _run(["verify", result, inst], capsys)
     _assert_clean(code, err, expect_error=False)
-    assert code in (1, 2) and "verified\n" not in out, out
+    assert code in (1, 2) and not out.rstrip().splitlines()[-1:][0:1] == ["verified"] \
+        and "\nverified:" not in out, out
 
 
 def test_an_unedited_result_still_verifies(tmp_path, capsys):
     result, inst = _result_file(tmp_path, capsys)
     code, out, err = _run(["verify", result, inst], capsys)
-    assert code == 0 and out.rstrip().endswith("verified"), out + err
+    assert code == 0 and out.rstrip().splitlines()[-1].startswith("verified: "), out + err
 
 
 SCALES = [5e-324, 1e-320, 1e-310, 1e-300, 2.5e-293, 1e-200, 1.0, 1e200, 1e290]

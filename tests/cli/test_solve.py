@@ -41,6 +41,26 @@ def test_solve_human_table_and_output_file(tmp_path):
     assert result.certificate is not None
 
 
+def test_solve_text_explains_its_gap_and_labels_the_assignment(capsys):
+    """Issue 25: an optimum's gap reads 0 (not 1.758e-14%); a heuristic's gap says it is to
+    the method's own bound; the assignment says it is counted from 0."""
+    from mgc.cli import main
+
+    assert main(["solve", str(EXAMPLE), "--method", "ilp"]) == 0
+    rows = dict(line.split(None, 1) if not line.startswith("upper bound") else
+                ("upper bound", line[len("upper bound"):].strip())
+                for line in capsys.readouterr().out.splitlines())
+    assert rows["status"] == "optimal" and rows["gap"].startswith("0: ")
+    assert "counted from 0" in rows["assignment"]
+    inst = mgc.load(EXAMPLE)
+    shown = [int(v) for v in rows["assignment"].split("(")[0].split()]
+    assert shown == list(mgc.solve(inst, method="ilp").assignment)
+    assert main(["solve", str(EXAMPLE), "--method", "greedy"]) == 0
+    out = capsys.readouterr().out
+    gap = next(line for line in out.splitlines() if line.startswith("gap"))
+    assert "%" in gap and "upper bound - objective" in gap and "method's own" in gap
+
+
 def test_methods_lists_core():
     p = run("methods", "--json")
     names = {m["name"] for m in json.loads(p.stdout)}
@@ -143,3 +163,26 @@ def test_bad_network_file_names_the_file(tmp_path):
     bad.write_text('{"format": "mgc-network", "version": 1, "robots": 6, "edges": [[0, 0]]}')
     p = run("solve", str(inst_path), "-m", "cbba", "--graph", str(bad))
     assert p.returncode == 2 and str(bad) in p.stderr and "edges[0]" in p.stderr
+
+
+def test_verify_one_verdict_per_claim_and_one_final_line(tmp_path, capsys):
+    """Issue 25: a tampered bound printed FAIL, then PASS "bound proven", then FAILED; now each
+    claim of the result has one verdict, and the last line is the one verdict of the run."""
+    from mgc.cli import main
+
+    good = tmp_path / "r.json"
+    assert main(["solve", str(EXAMPLE), "--method", "greedy", "-o", str(good)]) == 0
+    doc = json.loads(good.read_text())
+    doc.update(upper_bound=doc["objective"] * 0.99, gap=0.0, status="optimal")
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc))
+    capsys.readouterr()
+    assert main(["verify", str(bad), str(EXAMPLE)]) == 1
+    lines = capsys.readouterr().out.rstrip().splitlines()[2:]  # after the two header lines
+    verdicts = [line.split()[0] for line in lines[:-1]]
+    assert verdicts.count("FAIL") >= 1 and set(verdicts) <= {"PASS", "FAIL", "SKIP"}
+    claims = [line.split(":")[0] for line in lines[:-1]]
+    assert len(claims) == len(set(claims))  # one line per claim
+    bound_line = next(line for line in lines if "upper bound" in line)
+    assert bound_line.startswith("FAIL")
+    assert lines[-1].startswith("verification FAILED: bound not verified")
