@@ -181,6 +181,19 @@ def color(i: int) -> str:
     return PALETTE[i % len(PALETTE)]
 
 
+#: :data:`PALETTE` and twelve more colours of Tableau's 20 that stay apart from it and from
+#: each other: :func:`distinct_color` gives up to 20 series 20 different colours.
+DISTINCT: tuple[str, ...] = PALETTE + ("#9467BD", "#8C564B", "#7F7F7F", "#BCBD22", "#17BECF",
+                                       "#AEC7E8", "#FFBB78", "#98DF8A", "#FF9896", "#C5B0D5",
+                                       "#C49C94", "#DBDB8D")
+
+
+def distinct_color(i: int) -> str:
+    """The i-th of :data:`DISTINCT` (the house palette first): different for i < 20, for
+    figures with more series than the palette has colours (the legend must tell them apart)."""
+    return DISTINCT[i % len(DISTINCT)]
+
+
 def marker(i: int) -> str:
     """The i-th house marker (cycling)."""
     return MARKERS[i % len(MARKERS)]

@@ -424,10 +424,11 @@ _LINES = ("-", "--", "-.", ":")
 
 
 def style(i: int) -> dict[str, Any]:
-    """Colour, marker and line style of series ``i``: distinct for the first 32 series (the
-    house palette has 8 colours; the line style and marker shift every 8)."""
+    """Colour, marker and line style of series ``i``: a different colour for each of the first
+    20 series (:func:`mgc.plotting.distinct_color`), and the line style and marker shift every
+    8, so the first 32 differ in one of them at least."""
 
-    return {"color": plotting.color(i), "marker": plotting.marker(i + i // 8),
+    return {"color": plotting.distinct_color(i), "marker": plotting.marker(i + i // 8),
             "ls": _LINES[(i + i // 8) % 4]}
 
 
@@ -448,8 +449,9 @@ def plot_greedy(rows, path, *, dpi=None):
                          title="Greedy against the optimum: distribution of greedy / OPT",
                          caption="Each curve is the fraction of a set's instances with "
                          "greedy / OPT at most x (OPT proven). Dotted: the guarantee 1/2 "
-                         "(Theorem 2). Right: the same, zoomed to the instances where greedy "
-                         "is not optimal.") as (fig, (a, b)):
+                         "(Theorem 2). Right: only the instances where greedy is not optimal "
+                         "(each curve over that subset, its count in the legend; x from the "
+                         "worst ratio).") as (fig, (a, b)):
         worst = 1.0
         for i, s in enumerate(sets):
             vals = [r["ratio"] for r in _by(rows, set=s, method="greedy") if r["ratio"] is not None]
@@ -457,9 +459,9 @@ def plot_greedy(rows, path, *, dpi=None):
                 continue
             worst = min(worst, min(vals))
             st = style(i)
-            kw = dict(color=st["color"], ls=st["ls"], label=f"{s} ({len(vals)})")
-            _ecdf(a, vals, **kw)
+            kw = dict(color=st["color"], ls=st["ls"])
             sub = [v for v in vals if v < 1 - tolerances.VALUE_EQUAL]
+            _ecdf(a, vals, label=f"{s} ({len(vals)}; {len(sub)} not optimal)", **kw)
             if sub:
                 _ecdf(b, sub, **kw)
         for ax in (a, b):
@@ -468,8 +470,10 @@ def plot_greedy(rows, path, *, dpi=None):
         a.set_xlim(0.45, 1.01)
         b.set_xlim(max(0.45, worst - 0.02), 1.0)
         a.set_title("(a) all instances")
-        b.set_title("(b) greedy not optimal")
-        plotting.legend(b, outside=True, fontsize=6)
+        b.set_title("(b) only where greedy is not optimal")
+        # One legend for both panels, right of (b): the series are (a)'s, all of them.
+        b.legend(*a.get_legend_handles_labels(), loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                 borderaxespad=0.0, fontsize=6)
     return Path(path)
 
 
@@ -531,7 +535,7 @@ def plot_lp_gap(rows, path, *, dpi=None):
         ax.set_xscale("log")
         ax.set_ylim(0.6, 1.02)
         plotting.axis_labels(ax, "robots k (count)", "OPT / LP")
-        plotting.legend(ax, loc="lower left", fontsize=5.5)
+        plotting.legend(ax, outside=True, fontsize=5.5)  # beside the axes: never over a point
     return Path(path)
 
 

@@ -226,7 +226,9 @@ def plot_fig4(f4: dict, path: Path, *, dpi: float | None = None) -> Path:
     pts = f4["points"]
     caption = (f"Mean over {f4['trials']} trials per point (95% CI bars) of {f4['base']['rounds']}"
                f" rounds of 2 s, greedy, {f4['base']['targets']} targets, 20 m world, 3.5 m "
-               "altitude. (b) is Q(t) = sum_i max_j 1/d_ij, averaged over the sensing steps.")
+               "altitude. (b) is the total quality Q(t) = sum_i max_j 1/d_ij over the targets, "
+               "averaged over the sensing steps (the paper plots an average quality; this is "
+               "the sum).")
     with figure(path, width="page", ncols=2, aspect=0.75, dpi=dpi, caption=caption,
                 title="Fig. 4 reproduced: targets tracked and quality vs team size") as (fig, (a, b)):
         for i, v in enumerate(f4["speeds"]):
@@ -239,9 +241,9 @@ def plot_fig4(f4: dict, path: Path, *, dpi: float | None = None) -> Path:
                 ax.errorbar(np.array(ks) + (i - 1.5) * 0.06, m, yerr=err, color=color(i),
                             marker=marker(i), label=f"max speed {v:g} m/s")
         axis_labels(a, "robots (count)", f"targets tracked (of {f4['base']['targets']})")
-        axis_labels(b, "robots (count)", "quality Q (1/m)")
-        a.set_title("(a) targets in view")
-        b.set_title("(b) total quality")
+        axis_labels(b, "robots (count)", "total quality Q, time-averaged (1/m)")
+        a.set_title("(a) targets tracked")
+        b.set_title("(b) total quality Q(t)")
         legend(a, loc="upper left")
     return path
 

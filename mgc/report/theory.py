@@ -162,8 +162,9 @@ def plot_construction(instance: LineInstance, path: str | Path, *, dpi: float | 
              rf"($\alpha = {inst.alpha:g}$, $\beta = {inst.beta:g}$)")
     caption = (rf"Bars: where a robot watching the target with quality $\geq \alpha Q^*$ can be "
                rf"($z_{{min}}/\alpha$ at $t = 0$, $1/(\alpha Q^*(\tau))$ at $\tau = "
-               rf"{inst.tau:.3g}$ s). Arrow: the travel $d_{{23}} - $ reaches $= "
-               rf"{inst.required_travel:.3g}$ m that one robot must make, against "
+               rf"{inst.tau:.3g}$ s). Arrow: the travel $d_{{23}} - z_{{min}}/\alpha - "
+               rf"1/(\alpha Q^*(\tau)) = {inst.required_travel:.3g}$ m that one robot must "
+               rf"make (the gap between the two reaches), against "
                rf"$\beta v \tau = {inst.max_travel:.3g}$ m it can.")
     with plotting.figure(path, width="page", aspect=0.22, title=title, caption=caption,
                          dpi=dpi) as (fig, ax):
@@ -262,7 +263,7 @@ def plot_convergence(convergences: Mapping[str, Any], path: str | Path, *,
             ax.axhline(alpha, color=plotting.color(i), ls=":", lw=0.8)
         ax.set_xscale("log", base=2)
         plotting.axis_labels(ax, "time steps on the horizon", r"$\min_t Q/Q^*$")
-        plotting.legend(ax, outside=False, fontsize=6)
+        plotting.legend(ax, outside=True, fontsize=6)  # beside the axes: never over a line
     return Path(path)
 
 

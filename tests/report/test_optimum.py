@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import copy
 
+import numpy as np
 import pytest
 
 from mgc.report import optimum
 from mgc.report.document import CHECK, PAPER, Output
 from mgc.solvers import method_info, methods
 
+from . import _figures
 from .conftest import TINY_OPTIMUM, section_of
 
 
@@ -112,3 +114,40 @@ def test_write_section_draws_each_format(tiny, tmp_path, monkeypatch):
     sec = optimum.write_section(pl, outcomes, Output(tmp_path), formats=("png", "svg"))
     assert len(drawn) == 10 and {s for _, s in drawn} == {".png", ".svg"}
     assert all((tmp_path / f).exists() for f in sec.files)
+
+
+# -- figures without flaws (issue 25 item 4) -------------------------------------------------
+
+def _rows(n_sets: int, method: str):
+    rng = np.random.default_rng(0)
+    rows = []
+    for s in range(n_sets):
+        for j in range(12):
+            ratio = 1.0 if j % 3 == 0 else float(rng.uniform(0.6, 0.999))
+            rows.append({"set": f"set {s}", "method": method, "ratio": ratio,
+                         "robots": int(2 + j % 6)})
+    return rows
+
+
+def test_greedy_ecdf_gives_every_set_its_own_colour_and_one_legend(tmp_path, monkeypatch):
+    """Issue 25: the greedy ECDF repeated colours past eight sets, and its right panel was
+    called zoomed though it plots another subset."""
+    figs = _figures.capture(monkeypatch)
+    optimum.plot_greedy(_rows(12, "greedy"), tmp_path / "g.png")
+    (fig,) = figs
+    a = fig.axes[0]
+    colours = [line.get_color() for line in a.get_lines() if not line.get_label().startswith("_")]
+    assert len(colours) == 12 and len(set(colours)) == 12
+    caption = " ".join(t.get_text() for t in fig.texts)
+    assert "zoom" not in caption and "only the instances where greedy is not optimal" in caption
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    assert len(legends) == 1 and len(legends[0].get_texts()) == 12
+
+
+def test_the_lp_gap_legend_covers_no_point(tmp_path, monkeypatch):
+    helper = _figures
+    figs = helper.capture(monkeypatch)
+    optimum.plot_lp_gap(_rows(6, "lp"), tmp_path / "lp.png")
+    (fig,) = figs
+    assert fig.axes[0].get_legend() is not None
+    assert helper.covered_points(fig) == []

@@ -13,6 +13,7 @@ from mgc.report.document import CHECK, FINDING, PAPER
 from mgc.sim import study as S
 from mgc.studies import Store
 
+from . import _figures
 from .conftest import TINY_SIMULATION, section_of
 
 
@@ -115,3 +116,20 @@ def test_the_deprecated_writer(tmp_path):
     assert sorted(res["figures"]) == sorted(f"{s}.png" for s in R.FIGURES)
     assert all(c.held in (True, False, None) for c in res["claims"])
     assert "| claim | of | held? | evidence |" in res["markdown"]
+
+
+def test_fig4_titles_say_what_the_axes_show(tmp_path, monkeypatch):
+    """Issue 25: (a)'s title said "in view" and its axis "tracked"; (b) is the total quality
+    (the sum over the targets), and says so in its title, axis and caption."""
+    figs = _figures.capture(monkeypatch)
+    ci = {"mean": 3.0, "low": 2.0, "high": 4.0}
+    f4 = {"trials": 3, "speeds": [0.5, 1.0], "base": {"rounds": 10, "targets": 50},
+          "points": [{"max_target_speed": v, "robots": k, "tracked": ci, "quality": ci}
+                     for v in (0.5, 1.0) for k in (1, 2, 4)]}
+    R.plot_fig4(f4, tmp_path / "f4.png")
+    (fig,) = figs
+    a, b = fig.axes[:2]
+    assert "tracked" in a.get_title() and "tracked" in a.get_ylabel()
+    assert "in view" not in a.get_title()
+    assert "total" in b.get_title() and "total" in b.get_ylabel()
+    assert "the sum" in " ".join(t.get_text() for t in fig.texts)

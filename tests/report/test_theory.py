@@ -4,6 +4,7 @@ from the rows' numbers (which can fail), the figures and tables, the deprecated 
 from __future__ import annotations
 
 import copy
+import re
 
 import pytest
 
@@ -13,6 +14,7 @@ from mgc.report.document import CHECK, FINDING, PAPER
 from mgc.theory import study as S
 from mgc.theory.theorem1 import construct
 
+from . import _figures
 from .conftest import TINY_THEORY, section_of
 
 
@@ -93,3 +95,30 @@ def test_the_deprecated_writer_and_names(tmp_path, monkeypatch):
         assert S.plot_tracker_study is T.plot_tracker_study
     with pytest.warns(DeprecationWarning), pytest.raises(InvalidArgumentError, match="preset"):
         T.write_theory_section(tmp_path, preset="medium")
+
+
+def test_the_convergence_legend_covers_no_line(data, tmp_path, monkeypatch):
+    """Issue 25: the legend sat over the bounds."""
+    figs = _figures.capture(monkeypatch)
+    row = data["figure_row"]
+    T.plot_convergence({"construction": (row["offline"]["convergence"], row["alpha"]),
+                        "control": (row["offline"]["convergence"], row["alpha"])},
+                       tmp_path / "c.png")
+    (fig,) = figs
+    assert fig.axes[0].get_legend() is not None and _figures.covered_points(fig) == []
+
+
+def test_the_construction_caption_is_one_formula_per_quantity(tmp_path, monkeypatch):
+    """Issue 25: the k = 5 caption read "d23 - reaches = 14.3 m": a formula split around a
+    word. No math segment may end or begin with an operator, and the arrow's travel is
+    written out in full and matches the instance."""
+    figs = _figures.capture(monkeypatch)
+    inst = construct(0.5, 1.0, k=5)
+    T.plot_construction(inst, tmp_path / "k.png")
+    (fig,) = figs
+    caption = next(t.get_text() for t in fig.texts if "Arrow" in t.get_text())
+    segments = re.findall(r"\$([^$]*)\$", caption)
+    assert segments and all(not re.search(r"[-+=]\s*$", m) and not re.match(r"\s*[-+=]", m)
+                            for m in segments), segments
+    travel = next(m for m in segments if m.startswith("d_{23}"))
+    assert travel.endswith(f"= {inst.required_travel:.3g}")
