@@ -27,6 +27,7 @@ import html
 import json
 import os
 import re
+import struct
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -35,6 +36,7 @@ from typing import Any
 
 from mgc.errors import InvalidArgumentError
 from mgc.files import pid_alive, write_text_atomic
+from mgc.plotting import WIDTHS
 
 __all__ = ["Claim", "Figure", "Table", "Section", "Report", "Output", "render_markdown",
            "render_html", "markdown_table", "fmt", "MANIFEST", "PAPER", "FINDING", "CHECK",
@@ -267,6 +269,23 @@ def _capital(text: str) -> str:
     return text[:1].upper() + text[1:]
 
 
+def _width_style(png: Path) -> str:
+    """The ``style`` of a figure's ``<img>``: its width in inches (PNG pixels over the dpi
+    recorded in its pHYs chunk) as a share of a page-wide figure, so that every figure of the
+    page is shown at one scale -- the same font size in a one-panel figure and a two-panel
+    one -- at most the page's width. Empty when the PNG records no dpi."""
+    head = png.read_bytes()[:4096]
+    at = head.find(b"pHYs")
+    if head[12:16] != b"IHDR" or at < 0:
+        return ""
+    width_px = struct.unpack(">I", head[16:20])[0]
+    per_metre, _, unit = struct.unpack(">IIB", head[at + 4:at + 13])
+    if unit != 1 or per_metre <= 0:
+        return ""
+    inches = width_px / (per_metre * 0.0254)
+    return f' style="width:{min(100.0, 100.0 * inches / WIDTHS["page"]):.1f}%"'
+
+
 def _alt(text: str) -> str:
     return re.sub(r"[\[\]$\\]", "", text)[:200]
 
@@ -387,7 +406,7 @@ def render_html(report: Report, folder: str | os.PathLike[str]) -> str:
             img = ""
             if png is not None:
                 data = base64.b64encode((folder / png).read_bytes()).decode("ascii")
-                img = (f'<img src="data:image/png;base64,{data}" '
+                img = (f'<img src="data:image/png;base64,{data}"{_width_style(folder / png)} '
                        f'alt="{html.escape(_alt(f.caption))}">')
             parts.append(f"<figure>{img}<figcaption>{_inline(f.caption)} ({links})"
                          "</figcaption></figure>")

@@ -12,6 +12,7 @@ from mgc.report.document import (CHECK, FINDING, MANIFEST, PAPER, Claim, Figure,
                                  Report, Section, Table, markdown_table, markdown_to_html,
                                  render_html, render_markdown, tally, verdict_line)
 
+from .._browser import CHROMIUM, chromium_page
 from ._checks import check_page
 
 
@@ -149,3 +150,36 @@ def test_a_killed_report_leaves_its_files_to_the_next(tmp_path):
     out.check(["x.png", "y.png"])
     out.finish({})
     assert json.loads((tmp_path / MANIFEST).read_text())["files"] == ["x.png"]
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(CHROMIUM is None, reason="no chromium on PATH (Debian: apt-get install "
+                    "chromium chromium-driver; .ci/run installs it)")
+def test_report_html_renders_every_figure_at_one_scale_in_chromium(tiny_report):
+    """Issue 25: the tiny report's page in a real headless Chromium: no console error or
+    uncaught exception, nothing fetched but the page and its embedded images, every figure
+    decoded (naturalWidth > 0), and every figure narrower than the page shown at one scale
+    (CSS pixels per figure inch the same for one- and two-panel figures)."""
+    pytest.importorskip("websocket", reason="websocket-client drives Chromium's DevTools")
+    out, res = tiny_report
+    figures = [f for s in res["report"].sections for f in s.figures
+               if any(x.endswith(".png") for x in f.files)]
+    page_path = (out / "report.html").resolve()
+    with chromium_page() as page:
+        page.navigate(page_path.as_uri())
+        images = page.evaluate(
+            "Array.from(document.querySelectorAll('figure img')).map(i => ({complete: "
+            "i.complete, natural: i.naturalWidth, shown: i.getBoundingClientRect().width, "
+            "room: i.parentElement.clientWidth, style: i.getAttribute('style') || ''}))")
+        assert page.errors == []
+        assert all(r.startswith(("file:", "data:")) for r in page.requests), page.requests
+    assert len(images) == len(figures) > 3
+    assert all(i["complete"] and i["natural"] > 0 for i in images), images
+    dpi = 30  # the tiny report's PNGs (tests/report/conftest.py)
+    # Each figure takes its width in inches as a share of a page-wide figure (7.16 in) of the
+    # room the page gives it, whatever its pixels: so every one is at the same scale.
+    for i in images:
+        share = min(1.0, i["natural"] / dpi / 7.16)
+        assert abs(i["shown"] / i["room"] - share) < 0.01, i
+    scales = [i["shown"] / (i["natural"] / dpi) for i in images if "width:100.0%" not in i["style"]]
+    assert len(scales) >= 2 and max(scales) / min(scales) < 1.02, scales

@@ -13,7 +13,7 @@ from mgc.sim import player
 from mgc.sim.plots import target_states
 from mgc.sim.simulation import Simulation
 
-from ._browser import CHROMIUM, chromium_page
+from .._browser import CHROMIUM, chromium_page
 from .conftest import tiny
 
 

@@ -1,4 +1,4 @@
-"""A headless Chromium driven over the Chrome DevTools protocol, for the player's tests.
+"""A headless Chromium driven over the Chrome DevTools protocol, for the tests of pages mgc writes (the HTML player, report.html).
 
 :func:`chromium_page` starts Debian's ``chromium`` with a fresh profile and
 ``--remote-debugging-port=0`` (the port it picks is read from ``DevToolsActivePort`` in the
