@@ -1,7 +1,10 @@
 """A Sphinx extension of mgc's own: pages generated from the code at build time.
 
-* ``cli.rst``: every sub-command's ``--help``, from the parser itself
-  (:func:`mgc.cli.build_parser`), so the page cannot drift from the command line.
+* ``cli.rst``: the vocabulary of flags (:mod:`mgc.cli.vocabulary`), then every
+  sub-command's ``--help``, from the parser itself (:func:`mgc.cli.build_parser`), so the
+  page cannot drift from the command line.
+* ``gallery.rst``: the report's figures, the copies ``mgc reproduce``'s studies commit in
+  ``benchmarks/results/`` (``python analysis/study.py --document NAME``), one section each.
 
 The pages are written into ``docs/_generated/`` (not committed) when the builder starts.
 """
@@ -12,9 +15,10 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from mgc.cli import build_parser
+from mgc.cli import build_parser, vocabulary
 
 GENERATED = Path(__file__).resolve().parent / "_generated"
+RESULTS = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 
 
 def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
@@ -32,7 +36,16 @@ def cli_page() -> str:
     """The reStructuredText of the command-line reference."""
     parser = build_parser()
     lines = ["Command line", "============", "",
-             "Every sub-command of ``mgc``, with the text its ``--help`` prints.", ""]
+             "One flag for one thing in every command (:mod:`mgc.cli.vocabulary`); an old "
+             "spelling still works and prints one deprecation line.", ""]
+    lines += [".. list-table::", "   :header-rows: 1", ""]
+    for row in [("concept", "flag", "means", "old spellings")] + [
+            (w.concept, " ".join(filter(None, (w.short, w.flag))), w.meaning.replace("`", "``"),
+             ", ".join(sorted({f"{o} ({' '.join(p)})" for (p, o), n in vocabulary.ALIASES.items()
+                               if n == w.flag})) or "-")
+            for w in vocabulary.WORDS]:
+        lines += [f"   * - {row[0]}"] + [f"     - {cell}" for cell in row[1:]]
+    lines += ["", "Every sub-command of ``mgc``, with the text its ``--help`` prints.", ""]
     lines += _literal(parser.format_help())
     for name, sub in sorted(_subcommands(parser).items()):
         lines += [f"mgc {name}", "-" * (4 + len(name)), ""]
@@ -40,6 +53,18 @@ def cli_page() -> str:
         for sname, ssub in sorted(_subcommands(sub).items()):
             title = f"mgc {name} {sname}"
             lines += [title, "~" * len(title), ""] + _literal(ssub.format_help())
+    return "\n".join(lines) + "\n"
+
+
+def gallery_page() -> str:
+    """The reStructuredText of the figure gallery: every committed figure of the report."""
+    lines = ["Gallery", "=======", "",
+             "The figures ``mgc reproduce`` draws, as committed in ``benchmarks/results/`` "
+             "(full presets; each study's document there gives the numbers).", ""]
+    for png in sorted(RESULTS.glob("*.png")):
+        title = png.stem.replace("_", " ")
+        lines += [title, "-" * len(title), "", f".. image:: /../benchmarks/results/{png.name}",
+                  f"   :alt: {title}", "   :width: 100%", ""]
     return "\n".join(lines) + "\n"
 
 
@@ -52,6 +77,7 @@ def _write(name: str, text: str) -> None:
 
 def generate(app: Any) -> None:
     _write("cli.rst", cli_page())
+    _write("gallery.rst", gallery_page())
 
 
 def setup(app: Any) -> dict[str, Any]:

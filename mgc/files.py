@@ -17,8 +17,7 @@ Reading (:func:`read_text`, :func:`read_bytes`, :func:`read_document`)
     (the path: not a regular file, a symlink loop, ``file.json/x``, a name too long) naming the
     file; a missing file raises :class:`FileNotFoundError`.
 
-Writing (:func:`write_bytes_atomic`, :func:`write_text_atomic`, :func:`open_atomic` to
-stream, :func:`check_output_path`)
+Writing (:func:`write_bytes_atomic`, :func:`write_text_atomic`, :func:`open_atomic` to stream, :func:`check_output_path`)
     Every file mgc writes (instances, results, tables, figures, reports, traces) goes through
     :func:`open_atomic`: the data goes to a temporary file ``.NAME.HOST-PID.XXXXXXXX.tmp``
     in the same folder, is flushed to disk, then renamed over the target, so readers see the

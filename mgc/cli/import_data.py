@@ -1,4 +1,4 @@
-"""``mgc import positions|matrix``: an instance file from your own data.
+"""``mgc import positions|matrix``: an instance file from your own data::
 
     mgc import positions --robot-positions robots.csv --target-positions targets.csv
                          [--trajectories 9] [motion and quality options of

@@ -4,14 +4,14 @@ Every generator takes ``rng`` (an integer seed, a :class:`numpy.random.Generator
 records ``{"generator", "generator_version", "parameters", "seed"}`` in the instance's
 ``meta``; the same seed gives the same instance, byte for byte once saved.
 
-=====================  =====================================================================
+=======================  =====================================================================
 :func:`random_instance`  k robots, m trajectories, n targets, independent coverage
 :func:`geometric`        the paper's setting: footprints, motion primitives, 1/(d + c) quality
 :func:`weighted_trap`    greedy (1 + eps) vs optimum 2 per gadget
 :func:`unweighted_trap`  greedy n + 1 vs optimum 2n per gadget
 :func:`lp_gap`           LP k^k vs optimum k^k - (k - 1)^k
 :func:`generate`         any registered kind by name (what ``mgc generate`` calls)
-=====================  =====================================================================
+=======================  =====================================================================
 
 Modules: :mod:`~mgc.generators.random`, :mod:`~mgc.generators.geometry` (the function
 :func:`geometric` and its random layouts live there; the module is not named after it so that

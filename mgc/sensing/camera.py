@@ -1,7 +1,7 @@
 """Camera, pose and pose/pixel uncertainty: the sensing model of Section III.
 
 Conventions (all tested in ``tests/sensing/test_camera.py``)
------------------------------------------------------------
+-------------------------------------------------------------
 World frame
     Right-handed, metres, ``z`` up; the ground is the plane ``z = 0``. A :class:`Pose` is the
     position of the camera centre (taken to be the robot's centre) and its attitude.

@@ -89,12 +89,12 @@ above (*).
 data (``ratio(k, graph=...)`` of the record): info-greedy, parallel-greedy and cbba know it
 exactly (for cbba: in each component the awarded robots form a chain and the robots left
 when the rounds run out, U_c of them, see those but not each other, so alpha = sum over
-components of max(1, |U_c|)); random-partition uses alpha <= min(k, s alpha(C)) for phases of
+components of max(1, ``|U_c|``)); random-partition uses alpha <= min(k, s alpha(C)) for phases of
 at most s robots on the communication graph C (an independent set of the phases' graph has
 no edge of C between phases, so one robot from each phase it meets is independent in C: it
 meets at most alpha(C) phases, at most s robots each); distributed-greedy uses alpha(C) with
 enough rounds (every edge of C carries a choice one way: neighbours never decide in the same
-round) and alpha <= alpha(C) + |U| - 1 when at most |U| robots are left undecided, who decide
+round) and alpha <= alpha(C) + ``|U|`` - 1 when at most ``|U|`` robots are left undecided, who decide
 at once without each other's choices (an independent set keeps its robots outside U and one
 of U, which together are independent in C). ``independent`` states 1/k.
 
@@ -103,7 +103,7 @@ a common target hear each other, the robots covering an element form a clique of
 distributed-greedy and cbba let one decide at a time knowing the earlier ones, so the run
 proves 1/2 whatever alpha(C) is (tests/solvers/test_decentralised.py, on range graphs of
 geometric instances). ``realised_guarantee`` is the proof's own sharper number for the run:
-1 / (1 + max_e src(A_e)) (``independent``: 1 / max_e |A_e|).
+1 / (1 + max_e src(A_e)) (``independent``: 1 / max_e ``|A_e|``).
 
 Ties are exact as in :mod:`mgc.solvers.greedy`: a robot's best trajectory has the largest
 exact gain (lowest trajectory index on ties), and bids are compared exactly (as if a message
@@ -123,7 +123,7 @@ What is not here, and why
   bounds from a clique number, upper bounds from a chromatic number, of a graph of the
   information structure; Grimsman et al.: tight bounds, performance degrading "roughly" with
   the largest group of agents deciding independently; Sun et al.: bounds for the parallel
-  version, equal phases best; Sung et al.: a 2-approximation in up to |R| rounds; Corah and
+  version, equal phases best; Sung et al.: a 2-approximation in up to ``|R|`` rounds; Corah and
   Michael: SGA's bound plus a term for planning several robots at once; Choi et al.: 50%
   optimality in the worst case under conditions on the scores and the network). So every
   guarantee mgc states for these methods is (*), proven above for weighted MGC and checked by
@@ -351,7 +351,7 @@ def _result(inst: Instance, name: str, decision: Decision, t0: float) -> Result:
 
 def _realised(run: _Run, blind: bool) -> float:
     """The run's own guarantee: 1 / (1 + max_e src(A_e)) (module docstring), or
-    1 / max_e |A_e| when every robot decided alone (``blind``), from the robots' claims."""
+    1 / max_e ``|A_e|`` when every robot decided alone (``blind``), from the robots' claims."""
     claims = run.claims()
     lengths = np.array([len(t) for t, _ in claims], dtype=np.int64)
     if not lengths.sum():

@@ -53,7 +53,7 @@ a swap-local optimum of f); greedy's bound is valid whatever assignment is retur
 certificate w is carried when the minimum is a B(w).
 
 Swap evaluation. Oblivious: the value of robot j switching to x is ``gain(x | cov_-j) -
-gain(sigma(j) | cov_-j)`` where cov_-j, the coverage without robot j, comes from the top two
+gain(sigma(j) | cov_-j)`` where ``cov_-j``, the coverage without robot j, comes from the top two
 chosen qualities of each target (O(row) per candidate). Non-oblivious: the change of
 g_i when q is inserted into the other robots' sorted qualities u_1 >= ... at rank r is
 ``beta_r q + sum_{t >= r} (beta_{t+1} - beta_t) u_t``, evaluated for all of robot j's

@@ -3,7 +3,7 @@
 A :class:`Job` names a *task* (a registered name such as ``"solve"``, or a
 ``"package.module:function"`` spec), its *input* (an :class:`mgc.Instance`, or JSON parameters,
 e.g. a simulator's sweep point), keyword *options* (JSON) and a *time limit*. Nothing here is
-specific to solving MGC: a task is any importable function
+specific to solving MGC: a task is any importable function::
 
     task(input, **options[, time_limit=...]) -> dict      (JSON-serialisable)
 

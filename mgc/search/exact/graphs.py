@@ -139,9 +139,9 @@ def family_structure(network: Network, m: int = 2,
     shared target with trajectory 1; every other robot reaches nothing. The robots of I see no
     robot that took the shared target (their in-neighbours are outside I: j took it only if it
     sends to none of I), tie and take it (lowest trajectory first); j takes nothing when it
-    sees the shared target taken (a tie), or the shared target; so f = 1 while OPT = |I| + 1
-    with j, |I| without: t = |I| + [j]. One quality level; ``m`` trajectories per robot (the
-    others reach nothing); at most ``n`` targets (|I| + 1) when given. t = alpha + 1 exactly
+    sees the shared target taken (a tie), or the shared target; so f = 1 while OPT = ``|I| + 1``
+    with j, ``|I|`` without: t = ``|I| + [j]``. One quality level; ``m`` trajectories per robot (the
+    others reach nothing); at most ``n`` targets (``|I| + 1``) when given. t = alpha + 1 exactly
     when this family attains the bound 1/(1 + alpha) (:func:`tight_structure`).
     """
     dag, _ = information_dag(network)

@@ -16,8 +16,7 @@ greedy (``mode="adversary"``)
     class of instances: relabelling robots in pick order and each picked trajectory first
     makes mgc's rule pick exactly that sequence (:func:`canonical_labels`), so the supremum
     over greedy's instances is the weak LP and it is attained.
-local search (``first`` strategy from greedy's assignment; Filmus-Ward's potential for the
-non-oblivious search)
+local search (``first`` strategy from greedy's assignment; Filmus-Ward's potential for the non-oblivious search)
     passes over robots 0..k-1; robot j moves to x* iff delta(x*) > 0, delta(x*) >= delta(x)
     for all x and > for x < x* (mgc moves only on an improvement above tau, to the lowest
     index within tau of the best); it stays iff every delta <= 0. The search ends after a
@@ -159,7 +158,7 @@ def local_search_paths(S: Structure, system: System, start: tuple[int, ...], *,
                        alpha: np.ndarray | None = None) -> Iterator[tuple[int, ...]]:
     """Every feasible run of mgc's ``first``-strategy swap search from ``start``; yields
     the final assignment. ``alpha`` set: the non-oblivious search on the potential
-    sum_e d_e alpha[|T_e cap sigma|]; None: the search on f."""
+    ``sum_e d_e alpha[|T_e cap sigma|]``; None: the search on f."""
     k = S.k
 
     def worth(a: list[int]) -> np.ndarray:

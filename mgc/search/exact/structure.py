@@ -9,7 +9,7 @@ candidates of quality >= l_a, a set T_a with T_1 subset T_2 subset ... subset T_
 
 and every quantity the methods compare is a linear function of the element weights d once
 the chains are fixed: greedy's marginal gains, a swap's change of f, the Filmus-Ward
-potential (sum_e d_e alpha_{|T_e cap sigma|}), the LP's value at a fixed fractional point s
+potential (``sum_e d_e alpha_{|T_e cap sigma|}``), the LP's value at a fixed fractional point s
 (sum_e d_e min(1, sum_{c in T_e} s_c)) and the rounding's conditional expectations at a fixed
 p. A :class:`Structure` is the robots' trajectory counts and, per target, its chain (as
 candidate bitmasks, best level first); the weights d are what an LP chooses.
@@ -133,7 +133,7 @@ class Structure:
         return (((self.masks >> candidate) & 1) * ((self.masks & selection) == 0)).astype(np.float64)
 
     def potential(self, assignment: Sequence[int], alpha: np.ndarray) -> np.ndarray:
-        """sum_e d_e alpha[|T_e cap sigma|] (the Filmus-Ward potential, alpha[0] = 0)."""
+        """``sum_e d_e alpha[|T_e cap sigma|]`` (the Filmus-Ward potential, alpha[0] = 0)."""
         hits = popcount(self.masks & self.selection(assignment))
         return alpha[np.minimum(hits, alpha.size - 1)]
 
