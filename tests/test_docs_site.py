@@ -37,7 +37,7 @@ def test_sphinx_builds_the_site(tmp_path):
     for module in ("mgc.instance", "mgc.solvers.greedy", "mgc.sim.simulation", "mgc.cli.vocabulary"):
         assert (api / f"{module}.html").is_file(), module
     cli = (out / "_generated" / "cli.html").read_text()
-    assert "--output-dir" in cli and "mgc generate geometric" in cli
+    assert "output-dir" in cli and "mgc generate geometric" in cli and "vocabulary" in cli
     gallery = (out / "_generated" / "gallery.html").read_text()
     pngs = sorted((ROOT / "benchmarks" / "results").glob("*.png"))
     assert pngs and all(f'alt="{p.stem.replace("_", " ")}"' in gallery for p in pngs)

@@ -50,7 +50,8 @@ def _where(store_path: str) -> str:
 
 
 def _progress(off: bool):
-    """The runner's progress: False with ``--no-progress``; a bar on a terminal (True); else a
+    """The runner's progress: False with ``--no-progress`` (and with ``--json`` or ``--csv``:
+    machine output, whose reader wants stderr for problems only); a bar on a terminal (True); else a
     callback printing one line on stderr at most every :data:`PROGRESS_SECONDS` s and at the
     end, so a log or CI shows that the run moves."""
     import sys
@@ -176,7 +177,8 @@ def run(args: argparse.Namespace) -> int:
                          options=_method_options(args.option), workers=args.workers,
                          scheduler=args.scheduler, scheduler_file=args.scheduler_file,
                          solutions=args.solutions, retry_errors=args.retry_errors,
-                         progress=_progress(args.no_progress), max_files=max_files)
+                         progress=_progress(args.no_progress or args.json or args.csv),
+                         max_files=max_files)
     finally:
         store.close()
     if args.table:

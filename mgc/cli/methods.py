@@ -12,7 +12,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     out = parser.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print a JSON list of the records")
     out.add_argument("--markdown", action="store_true",
-                     help="print the Markdown table (the README's Methods table)")
+                     help="print the Markdown table (the guide's Methods table, docs/guide.md)")
 
 
 def _json(value: object) -> str:
