@@ -33,6 +33,11 @@ the same generator (the next draw of its rng), so that a full benchmark run fits
 families (``benchmarks/families.py``, their own manifest) join the sample as region
 ``families``.
 
+A *training* draw (:func:`training`) comes from the same distribution with entries
+``TRAIN_OFFSET + i`` (seeds the sample never uses); rules of the exact solver that are
+derived from measurements (``benchmarks/derive_exact_rules.py``) are derived on it, never on
+the sample, which stays the test set.
+
 Regions: :func:`overlap_bucket` (the mean number of robots whose candidates reach a
 target: low < 2, moderate 2-6, high > 6) x :func:`size_bucket` (binaries k x m: small
 <= 300, medium <= 1500, large above).
@@ -58,13 +63,15 @@ sys.path.insert(0, str(ROOT))
 
 import mgc  # noqa: E402
 
-__all__ = ["SEED", "N_DRAWS", "MAX_NNZ", "draw", "entries", "load_sample",
-           "overlap_bucket", "size_bucket", "region"]
+__all__ = ["SEED", "N_DRAWS", "MAX_NNZ", "TRAIN_OFFSET", "draw", "entries", "load_sample",
+           "training", "overlap_bucket", "size_bucket", "region"]
 
 #: The sample's seed (entry i uses ``default_rng([SEED, i])``).
 SEED = 21_2026
 #: Drawn entries (the families are added to these).
 N_DRAWS = 200
+#: Entry index of the first training draw (:func:`training`): far from the sample's 0..199.
+TRAIN_OFFSET = 100_000
 #: Largest number of stored qualities a drawn instance may have (else it is drawn again).
 MAX_NNZ = 60_000
 #: Share of draws that are MCLP-like.
@@ -215,6 +222,18 @@ def entries() -> list[tuple[dict[str, Any], mgc.Instance]]:
     for i in range(N_DRAWS):
         params, inst = draw(i)
         out.append((_describe(i, params, inst), inst))
+    return out
+
+
+def training(n: int, start: int = 0) -> list[tuple[dict[str, Any], mgc.Instance]]:
+    """``(entry, instance)`` of training draws ``start .. start + n - 1`` (entries
+    ``TRAIN_OFFSET + i``: the sample's distribution, none of its instances; no manifest)."""
+    out = []
+    for i in range(start, start + n):
+        params, inst = draw(TRAIN_OFFSET + i)
+        entry = _describe(TRAIN_OFFSET + i, params, inst)
+        entry["name"] = f"train-{i:03d}"
+        out.append((entry, inst))
     return out
 
 

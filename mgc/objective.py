@@ -244,7 +244,9 @@ def best_candidates(instance: Instance, cov: np.ndarray,
         lo, hi = int(offsets[j]), int(offsets[j + 1])
         champion = int(best[j])
         for c in np.flatnonzero(contender[lo:hi]) + lo:
-            if c > champion and compare_gains(instance, cov, int(c), champion) > 0:
+            if c <= champion or (g[c] == 0.0 and g[champion] == 0.0):
+                continue  # both gains exactly 0 (every term (q - cov)^+ is): a tie
+            if compare_gains(instance, cov, int(c), champion) > 0:
                 champion = int(c)
         best[j] = champion
     return best.astype(np.int64)

@@ -74,9 +74,12 @@ def abandon(thread: threading.Thread) -> None:
 # ---------------------------------------------------------------------------- processes
 class _Worker:
     """One ``python -m mgc.solvers._worker`` process (or another such ``module``: the
-    racer's server of :mod:`mgc.solvers.portfolio`), started once and reused."""
+    racer's server of :mod:`mgc.solvers.portfolio`), started once and reused. ``quiet``:
+    its standard error goes to /dev/null, not to ours (so that ours closes when this
+    process ends, whatever the worker is doing then)."""
 
-    def __init__(self, module: str = "mgc.solvers._worker", *, new_session: bool = False) -> None:
+    def __init__(self, module: str = "mgc.solvers._worker", *, new_session: bool = False,
+                 quiet: bool = False) -> None:
         import subprocess
         import sys
         from pathlib import Path
@@ -88,7 +91,8 @@ class _Worker:
         env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
         self.process = subprocess.Popen(
             [sys.executable, "-m", module], stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE, env=env, close_fds=True, start_new_session=new_session)
+            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL if quiet else None, env=env,
+            close_fds=True, start_new_session=new_session)
 
         self.ready = False
 
@@ -130,6 +134,8 @@ def _worker() -> _Worker:
 
         if _WORKER is None:
             atexit.register(_stop_worker)
+        else:
+            _WORKER.kill()  # it ended by itself: reap it and close its pipes
         _WORKER = _Worker()
     return _WORKER
 

@@ -3,9 +3,10 @@
 It imports numpy, scipy and highspy once, says ``("ready", pid)``, then serves requests on
 its standard input until it closes, one at a time:
 
-``("solve", instance, time_limit, options)``
+``("solve", instance, time_limit, options, nice)``
     forks a child (this process is single-threaded, so the fork is safe) that lowers its
-    priority (:data:`RACER_NICE`), builds the plain assignment model of ``instance``,
+    priority by ``nice`` (:func:`mgc.solvers.portfolio.racer_nice`), builds the plain
+    assignment model of ``instance``,
     solves it with HiGHS and writes its answer to a pipe; the server relays it whole as
     ``("answer", {...})``;
 ``("stop",)``
@@ -30,13 +31,6 @@ import sys
 import time
 
 from mgc.solvers._worker import _HEADER, write_message
-
-#: How much "nicer" (lower scheduling priority) a racing child runs than the server: on a
-#: machine with a free core it makes no difference; on a busy one the pipeline it races
-#: keeps its share of the processor, and the racer runs on what is left over
-#: (``benchmarks/results/exact_sample_equal_priority.md`` measured the race without it).
-RACER_NICE = 10
-
 
 def _die_with_parent() -> None:  # pragma: no cover - runs in the server and its children
     """End this process when its parent does (Linux), and at once if it already has."""
@@ -131,14 +125,18 @@ def main() -> int:  # pragma: no cover - runs in the server process
                 r, w = os.pipe()
                 pid = os.fork()
                 if pid == 0:
+                    # the child holds none of the server's pipes: they close when it ends
                     os.close(r)
+                    os.close(0)
+                    os.close(answers.fileno())
                     _die_with_parent()
                     try:
-                        os.nice(RACER_NICE)
+                        if request[4]:
+                            os.nice(request[4])
                     except OSError:
                         pass
                     try:
-                        out = solve_plain(*request[1:])
+                        out = solve_plain(*request[1:4])
                     except BaseException as exc:  # noqa: BLE001 - sent back and reported
                         out = {"error": f"{type(exc).__name__}: {exc}"}
                     with os.fdopen(w, "wb") as stream:

@@ -480,6 +480,8 @@ def _champion(instance: Instance, cov: np.ndarray, contenders: np.ndarray, g: An
         c = int(c)
         if g[c] - e[c] > g[best] + e[best]:
             best = c
+        elif g[c] == 0.0 and g[best] == 0.0:
+            continue  # both exactly 0 (a float sum of (q - cov)^+ is 0 iff every term is): a tie
         elif g[c] + e[c] >= g[best] - e[best] and not on_grid:
             exact += 1
             if compare_gains(instance, cov, c, best) > 0:

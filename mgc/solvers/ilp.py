@@ -874,10 +874,11 @@ def ilp(instance: Instance, *, time_limit: float | None = None,
     model at once. Aggregated components skip the LP steps (their model is small).
 
     ``race`` (default): the pipeline runs against plain HiGHS on the plain assignment model
-    in a second thread, and the first to prove its answer stops the other
+    in a child process of a racer server, and the first to prove its answer stops the other
     (:mod:`mgc.solvers.portfolio`; ``stats["winner"]`` names it), so ``ilp`` is not much
-    slower than plain HiGHS where the pipeline's reductions do not pay. On one core the two
-    share it: ``race=False`` runs the pipeline alone.
+    slower than plain HiGHS where the pipeline's reductions do not pay. Without a free core
+    the racer runs at a lower priority (:func:`mgc.solvers.portfolio.racer_nice`);
+    ``race=False`` runs the pipeline alone.
 
     Guarantee: ``objective <= OPT <= bound``; ``status == "optimal"`` iff the relative gap is
     at most 1e-9. ``options`` go to HiGHS (e.g. ``{"mip_heuristic_effort": 0.1}``);
@@ -917,7 +918,7 @@ METHODS = (
            "(MCLP model), certified LP bound, the MIP over the LP's support and best's "
            "heuristics for an incumbent, Lagrangian fixing and dominance, then one MIP per "
            "independent component (none where B(w) closes it), seeded with the incumbent; "
-           "raced against plain HiGHS in a second thread, the first to prove its answer "
+           "raced against plain HiGHS in a child process, the first to prove its answer "
            "stopping the other",
            option_help={**_OPTIONS, "warm_start": "give HiGHS the incumbent as a MIP start",
                         "fixing": "run the LP-guided reductions (False: the whole model at once)",
@@ -928,7 +929,7 @@ METHODS = (
                         "support": "the MIP over the LP's support, for an incumbent",
                         "heuristics": "keep HiGHS's primal heuristics in the support MIP and "
                                       "in a MIP seeded with the incumbent (default: off)",
-                        "race": "race the pipeline against plain HiGHS in a second thread; "
+                        "race": "race the pipeline against plain HiGHS in a child process; "
                                 "the first to prove its answer stops the other"},
            version="5", prepare=combine(greedy_kernel, highs, prepare_race)),
     Method("ilp-cvxpy", ilp_cvxpy, "exact", GUARANTEE,

@@ -25,15 +25,17 @@ the two proven bounds. ``stats["winner"]`` names the side whose answer is return
 (``"pipeline"`` or ``"plain"``) and ``stats["plain"]`` what the racer did.
 
 Cost. On two free cores the race costs the pipeline only the instance's copy to the
-racer and the fork (milliseconds). The racer runs at a lower priority
-(:data:`mgc.solvers._racer.RACER_NICE`): on one core, or a machine whose cores are busy
-with other work, the pipeline keeps its share of the processor and the racer gets what is
-left, so ``ilp`` then takes about the pipeline's time and the race protects little (with
+racer and the fork (milliseconds). When no core is free for it -- one core, or a machine
+whose cores are busy with other work -- the racer runs at a lower priority
+(:func:`racer_nice`): the pipeline keeps its share of the processor and the racer gets what
+is left, so ``ilp`` then takes about the pipeline's time and the race protects little (with
 equal priorities the race made the pipeline slower on a loaded machine than the racer
 saved: ``benchmarks/results/exact_sample_equal_priority.md``). ``race=False`` in
 :func:`mgc.solvers.ilp.ilp` turns the race off. One race runs at a time per process: a
 second ``ilp`` started meanwhile in another thread runs its pipeline alone, and
-``stats["plain"]["error"]`` says why (so does it when the server cannot start).
+``stats["plain"]["error"]`` says why (so does it when the server cannot start). The server
+is started (not waited for) in ``ilp``'s ``prepare``, so it loads while the pipeline runs;
+its standard error is /dev/null, so that a command's output closes when the command ends.
 
 Determinism. Without a time limit both sides stop only at a proven optimum (relative gap
 <= 1e-9), so status and objective do not depend on which side wins beyond that
@@ -45,6 +47,7 @@ time-limited solve, the incumbent and the bound depend on the machine's speed.
 from __future__ import annotations
 
 import atexit
+import os
 import threading
 import time
 from dataclasses import dataclass, replace
@@ -70,8 +73,39 @@ RACE_DELAY = 0.02
 #: stops at the limit too; its answer then still holds its incumbent and bound).
 RACER_ANSWER_WAIT = 0.5
 
+#: Seconds between checks of a stopped race while the racer waits for its server to load.
+READY_POLL = 0.01
+
+#: Seconds :meth:`PlainRacer.finish` waits for the server at each step before killing it.
+FINISH_WAIT = 2.0
+
 #: Below this many seconds left, the racer does not start a solve.
 MIN_RACE_SECONDS = 0.05
+
+#: How much "nicer" (lower scheduling priority) the racer runs than the pipeline when no
+#: core is free for it (:func:`racer_nice`), and when one is.
+BUSY_NICE = 10
+FREE_NICE = 0
+
+
+def racer_nice() -> int:
+    """The racer's niceness: :data:`FREE_NICE` when a core is free for it -- this process
+    may run on two or more cores (``os.sched_getaffinity``) and the one-minute load average
+    leaves one of them idle (``load <= cores - 1``: the pipeline itself counts one) --
+    else :data:`BUSY_NICE`, so that on one core or a busy machine the pipeline keeps its
+    share of the processor (with equal priorities at load 6-8 on two cores the race cost
+    the pipeline more than it saved: ``benchmarks/results/exact_sample_equal_priority.md``).
+    Only the speed depends on it, never the answer of a solve without a time limit."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        cores = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except OSError:  # pragma: no cover - no load average on this system
+        load = float(cores)
+    return FREE_NICE if cores >= 2 and load <= cores - 1 else BUSY_NICE
+
 
 @dataclass
 class PlainAnswer:
@@ -96,8 +130,9 @@ class _Server(_Worker):
 
     def __init__(self) -> None:
         # its own session: a Ctrl-C at the terminal reaches the caller alone, which stops
-        # the race; the server ends when its standard input closes
-        super().__init__("mgc.solvers._racer", new_session=True)
+        # the race; the server ends when its standard input closes. Quiet: it reports
+        # through its answers, and holds none of the caller's output open.
+        super().__init__("mgc.solvers._racer", new_session=True, quiet=True)
         self.busy = threading.Lock()
 
 
@@ -132,7 +167,7 @@ def prepare(instance: Instance, options: dict[str, Any]) -> None:
     if options.get("race", True) and options.get("fixing", True) \
             and instance.nnz >= PREPARE_FROM_NNZ:
         try:
-            _server().wait_ready(None)
+            _server()  # started, not waited for: it loads while the pipeline runs
         except OSError:  # no process can be started here: ilp races without a racer
             pass
 
@@ -178,9 +213,12 @@ class PlainRacer:
                 self.error = "the racer's server is busy with another solve"
                 server = None
                 return
-            if not server.wait_ready(None):
-                self.error = "the racer's server did not start"
-                return
+            while not server.wait_ready(READY_POLL):  # (a stopped race stops waiting)
+                if self.stop.is_set():
+                    return
+                if not server.alive():
+                    self.error = "the racer's server did not start"
+                    return
             left = self._left()
             if self.stop.is_set() or (left is not None and left < MIN_RACE_SECONDS):
                 return
@@ -190,7 +228,7 @@ class PlainRacer:
                 if self.stop.is_set():
                     return
                 write_message(server.process.stdin,
-                              ("solve", self.instance, left, self.options))
+                              ("solve", self.instance, left, self.options, racer_nice()))
                 self.server = server
                 self._sent.set()
             message = read_message(server.process.stdout)  # ("answer", out) or ("stopped",)
@@ -226,21 +264,34 @@ class PlainRacer:
 
     def finish(self) -> None:
         """Stop the racer: its child is killed by the server (HiGHS need not reach an
-        interrupt check), and its thread reads the last message and ends."""
-        with self._write:
-            self.stop.set()
+        interrupt check), and its thread reads the last message and ends. Bounded: a
+        server that does not answer within :data:`FINISH_WAIT` seconds is killed (the next
+        race starts a new one)."""
+        self.stop.set()
+        if not self._write.acquire(timeout=FINISH_WAIT):
+            # the request is still being written to a server that does not read it
+            self._kill_server()
+            self._write.acquire()
+        try:
             sent = self._sent.is_set()
             if sent and self.state == "solving" and self.server is not None:
                 try:
                     write_message(self.server.process.stdin, ("stop",))
                 except (OSError, ValueError):
                     pass
+        finally:
+            self._write.release()
         if not sent:  # it sends nothing now; a thread waiting for the server ends by itself
             return
-        self.thread.join(5.0)
-        if self.thread.is_alive() and self.server is not None:
-            self.server.kill()
-            self.thread.join(5.0)
+        self.thread.join(FINISH_WAIT)
+        if self.thread.is_alive():
+            self._kill_server()
+            self.thread.join(FINISH_WAIT)
+
+    def _kill_server(self) -> None:
+        with _SERVER_LOCK:
+            if _SERVER is not None:
+                _SERVER.kill()  # (its pipes close: the racer's thread reads or writes no more)
 
     def summary(self) -> dict[str, Any]:
         out: dict[str, Any] = {"state": "ran" if self._sent.is_set() else "not started"}

@@ -64,6 +64,53 @@ def test_a_running_highs_solve_stops_at_once(hard, sig, code):
     assert err.strip().splitlines() == [f"mgc solve: {'interrupted' if code == 130 else 'stopped by SIGTERM'}"]
 
 
+def _racers(proc) -> list:
+    """The racer's server and its solving child among ``proc``'s descendants."""
+    out = []
+    for p in psutil.Process(proc.pid).children(recursive=True):
+        try:
+            if "mgc.solvers._racer" in " ".join(p.cmdline()):
+                out.append(p)
+        except psutil.NoSuchProcess:
+            pass
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("when", ["server starting", "server stalled", "racer solving"])
+def test_ctrl_c_during_a_race_ends_it_and_leaves_nothing_running(hard, when):
+    """``mgc solve -m ilp`` races plain HiGHS in a child of a server process: Ctrl-C ends
+    the command at once with its one line and exit status 130, the command's standard error
+    closes with it (the server holds none of it open), and the server and its child end
+    (issue 21: under load this solve once did not stop within 60 s). "server stalled" is a
+    server that gets no processor (SIGSTOP) until the command has ended."""
+    proc = _start(["solve", hard, "-m", "ilp", "--time-limit", "120"])
+    deadline = time.monotonic() + 60
+    want = 2 if when == "racer solving" else 1  # the server and its child; the server
+    while time.monotonic() < deadline and len(_racers(proc)) < want:
+        time.sleep(0.02)
+    racers = _racers(proc)
+    assert len(racers) >= want, f"no race seen in 60 s: {racers}"
+    if when == "server stalled":
+        racers[0].suspend()
+    if when == "racer solving":
+        time.sleep(1.0)  # HiGHS under way in the child
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=30)  # both pipes closed: nothing else holds them
+    latency = time.monotonic() - t0
+    assert proc.returncode == 130 and latency < 10, (proc.returncode, latency, err)
+    assert err.strip().splitlines() == ["mgc solve: interrupted"]
+    if when == "server stalled":
+        racers[0].resume()  # it finds its standard input closed and ends
+    end = time.monotonic() + 10
+    alive = racers
+    while alive and time.monotonic() < end:
+        alive = [p for p in alive if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+        time.sleep(0.05)
+    assert not alive, f"left running: {[p.pid for p in alive]}"
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_compare_on_local_workers_stops_and_leaves_nothing_running(hard, tmp_path, sig):

@@ -50,3 +50,20 @@ def test_an_interruption_kills_the_worker_at_once():
     # the next solve starts a fresh worker and gets its answer
     inst = mgc.Instance.from_covers([[{0: 1.0}, {1: 2.0}], [{0: 3.0}]], n_targets=2)
     assert mgc.solve(inst, method="lp-cvxpy").bound == pytest.approx(5.0)
+
+
+def test_a_worker_that_ended_by_itself_is_replaced_without_leaking_its_pipes(resource_warnings):
+    """Issue 21: a ResourceWarning about an unclosed pipe surfaced in an unrelated test
+    under -n 2; a worker found dead was dropped without being reaped or its pipes closed."""
+    _deadline.prepare_child()
+    old = _deadline._WORKER.process
+    old.kill()
+    old.wait()
+
+    def again():
+        answered, value = _deadline.run_in_child(time.monotonic, (), {}, None)
+        assert answered and isinstance(value, float)
+
+    assert resource_warnings(again) == []
+    assert _deadline._WORKER.process is not old
+    assert old.stdin.closed and old.stdout.closed

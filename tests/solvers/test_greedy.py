@@ -107,6 +107,21 @@ def test_equal_sums_in_different_orders_are_a_tie():
     assert algorithm1(inst) == [0, 0]
 
 
+def test_zero_gains_tie_without_an_exact_comparison():
+    """Once every target is covered to the full, every open candidate's fresh float gain is
+    exactly 0 (a float sum of terms (q - cov)^+ >= 0 is 0 iff every term is, and fl(q - cov)
+    is 0 iff q == cov), so the numpy rounds and lazy greedy take the lowest index without an
+    exact comparison; the positive tie of the first round still takes them. Same assignment
+    as the literal transcription."""
+    q = 0.1  # off the exact grid: ties are decided by exact comparisons
+    inst = mgc.Instance.from_covers([[{0: q}, {0: q}, {0: q}] for _ in range(4)], n_targets=1)
+    assert inst.exact_grid == 0
+    sigma = _all_agree(inst)
+    assert sigma == [0, 0, 0, 0]
+    # round 1: 11 candidates tie with gain 0.1 (11 comparisons); rounds 2-4: all gains 0
+    assert mgc.solve(inst, method="greedy", engine="numpy").stats["exact_comparisons"] == 11
+
+
 def _trap(dummies: int, rel: float = 0.99e-10) -> tuple[mgc.Instance, float]:
     """Issue 15's trap: robot 0 has {a: 1 - d}, {b: 1} and `dummies` candidates each covering
     one dummy target of weight 1; robot 1 has {a: 1 - d}. d = rel (M + 1) is below the old

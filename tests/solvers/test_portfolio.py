@@ -138,3 +138,29 @@ def test_raced_ilp_matches_brute_force_on_small_instances(seed):
     r = mgc.solve(inst, method="ilp")
     assert r.status is mgc.Status.OPTIMAL
     assert abs(r.objective - bf.objective) <= 1e-9 * max(1.0, bf.objective)
+
+
+def test_a_racer_server_that_ended_is_replaced_without_leaking_its_pipes(resource_warnings):
+    """Issue 21: no unclosed pipe or unreaped process is left when the server dies."""
+    old = portfolio._server().process
+    old.kill()
+    old.wait()
+    inst = mgc.load(LIBRARY)
+
+    def again():
+        r = mgc.solve(inst, method="ilp")
+        assert r.status is mgc.Status.OPTIMAL
+
+    assert resource_warnings(again) == []
+    assert old.stdin.closed and old.stdout.closed
+
+
+@pytest.mark.parametrize("load, cores, nice", [(0.3, 2, portfolio.FREE_NICE),
+                                               (1.0, 2, portfolio.FREE_NICE),
+                                               (1.5, 2, portfolio.BUSY_NICE),
+                                               (6.0, 2, portfolio.BUSY_NICE),
+                                               (0.0, 1, portfolio.BUSY_NICE)])
+def test_the_racer_yields_the_processor_unless_a_core_is_free(monkeypatch, load, cores, nice):
+    monkeypatch.setattr(portfolio.os, "getloadavg", lambda: (load, load, load))
+    monkeypatch.setattr(portfolio.os, "sched_getaffinity", lambda pid: set(range(cores)))
+    assert portfolio.racer_nice() == nice
