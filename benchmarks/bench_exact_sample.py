@@ -31,8 +31,14 @@ instances where ilp took more than 1.1 x plain + 50 ms (the no-regression line o
 ``benchmarks/results/exact_sample_<label>.jsonl`` as they come (``--resume`` skips the
 instances already there), and the summary is written to ``exact_sample_<label>.md/.json``.
 
+``--repeat R``: an instance whose solves all took less than ``--repeat-below`` seconds
+(default 1) runs R rounds (alternating order) and each solver counts at its median time:
+a solve of a few milliseconds on a loaded machine is mostly scheduling noise, which one
+round turns into false losses (and false wins); the first round's count is reported too.
+
 Usage: ``python benchmarks/bench_exact_sample.py [--label L] [--limit S] [--peers]
-[--peer-limit S] [--only REGEX] [--every N] [--no-families] [--resume]``.
+[--peer-limit S] [--only REGEX] [--every N] [--no-families] [--resume] [--repeat R]
+[--repeat-below S]``.
 """
 
 from __future__ import annotations
@@ -139,6 +145,15 @@ def cpsat(inst: mgc.Instance, limit: float) -> dict[str, Any]:
             "gap": relative_gap(obj, bound) if obj is not None and math.isfinite(bound) else None}
 
 
+def _first_round(row: dict[str, Any]) -> dict[str, Any]:
+    """``row`` with each repeated solve's time its first round's (what one run would give)."""
+    out = dict(row)
+    for name in ("plain", "ilp"):
+        if "first_seconds" in row[name]:
+            out[name] = {**row[name], "seconds": row[name]["first_seconds"]}
+    return out
+
+
 def geomean(values: list[float]) -> float | None:
     return math.exp(sum(math.log(v) for v in values) / len(values)) if values else None
 
@@ -152,6 +167,14 @@ def loses(row: dict[str, Any]) -> bool:
     if not p["optimal"] and not i["optimal"]:
         return (i["gap"] or 0.0) > 1.1 * (p["gap"] or math.inf) + 1e-9
     return i["seconds"] > FACTOR * p["seconds"] + SLACK
+
+
+def _median_run(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """The run of median time (the upper median), with every round's seconds kept."""
+    out = dict(sorted(runs, key=lambda r: r["seconds"])[len(runs) // 2])
+    out["rounds"] = [r["seconds"] for r in runs]
+    out["first_seconds"] = runs[0]["seconds"]
+    return out
 
 
 def check_agreement(row: dict[str, Any]) -> None:
@@ -189,6 +212,7 @@ def summarise(rows: list[dict[str, Any]], solvers: list[str]) -> dict[str, Any]:
         if have:
             s["ilp/mclp"] = geomean([r["ilp"]["seconds"] / r["mclp"]["seconds"] for r in have])
         s["ilp_loses"] = sum(1 for r in mine if loses(r))
+        s["ilp_loses_first_round"] = sum(1 for r in mine if loses(_first_round(r)))
         s["max_excess_s"] = max(r["ilp"]["seconds"] - (FACTOR * r["plain"]["seconds"] + SLACK)
                                 for r in mine)
         s["plain_seconds"] = sum(r["plain"]["seconds"] for r in mine)
@@ -203,19 +227,25 @@ def _fmt(x: float | None, digits: str = ".2f") -> str:
 
 def table(rows: list[dict], summary: dict, solvers: list[str], args, meta: dict) -> str:
     peers = [s for s in solvers if s in ("scip", "cpsat")]
-    head = ["region", "instances", "ilp / plain", "ilp > 1.1 plain + 50 ms", "ilp opt",
-            "plain opt"] + [f"{p} / plain" for p in peers] + [f"{p} opt" for p in peers] \
-        + ["ilp / MCLP model"]
+    repeated = getattr(args, "repeat", 1) > 1
+    head = ["region", "instances", "ilp / plain", "ilp > 1.1 plain + 50 ms"] \
+        + (["(first round only)"] if repeated else []) + ["ilp opt", "plain opt"] \
+        + [f"{p} / plain" for p in peers] + [f"{p} opt" for p in peers] + ["ilp / MCLP model"]
     lines = [f"Label `{args.label}`, commit {meta['commit']}, {meta['started']}; load "
              f"{meta['load_before']} before, {meta['load_after']} after; {meta['minutes']:.1f} "
              f"minutes. Time limit {args.limit:g} s per solve"
              + (f" ({args.peer_limit:g} s for the peers)" if peers else "") +
              "; gap 1e-9 for every solver. Geometric mean over each region's instances of the "
-             "per-instance wall-time ratio (censored solves count at their time).", "",
+             "per-instance wall-time ratio (censored solves count at their time)."
+             + (f" An instance whose solves all took < {args.repeat_below:g} s ran "
+                f"{args.repeat} rounds (alternating order) and counts at each solver's median; "
+                "'first round only' counts the line on the first round's times, as one round "
+                "would." if repeated else ""), "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for name, s in summary.items():
-        cells = [name, str(s["instances"]), _fmt(s.get("ilp/plain")), str(s["ilp_loses"]),
-                 f"{s['ilp_optimal']}/{s['instances']}", f"{s['plain_optimal']}/{s['instances']}"]
+        cells = [name, str(s["instances"]), _fmt(s.get("ilp/plain")), str(s["ilp_loses"])] \
+            + ([str(s["ilp_loses_first_round"])] if repeated else []) \
+            + [f"{s['ilp_optimal']}/{s['instances']}", f"{s['plain_optimal']}/{s['instances']}"]
         cells += [f"{_fmt(s.get(f'{p}/plain'))} (n={s.get(f'{p}_n', 0)})" for p in peers]
         cells += [f"{s.get(f'{p}_optimal', 0)}/{s.get(f'{p}_n', 0)}" for p in peers]
         cells.append(_fmt(s.get("ilp/mclp")))
@@ -258,6 +288,9 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--every", type=int, default=1, help="every N-th instance only")
     ap.add_argument("--no-families", action="store_true")
     ap.add_argument("--resume", action="store_true")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="rounds of an instance whose solves all took < --repeat-below s")
+    ap.add_argument("--repeat-below", type=float, default=1.0)
     args = ap.parse_args(argv)
     args.peer_limit = args.peer_limit or args.limit
     root = Path(__file__).resolve().parents[1]
@@ -303,6 +336,14 @@ def main(argv: list[str]) -> int:
         row["load"] = _load()
         for name in order:
             row[name] = runs[name]()
+        if args.repeat > 1 and all(row[s]["seconds"] < args.repeat_below for s in order):
+            # a short solve: its time is mostly the machine's noise; median of the rounds
+            every = {name: [row[name]] for name in order}
+            for k in range(1, args.repeat):
+                for name in (order if (n + k) % 2 == 0 else order[::-1]):
+                    every[name].append(runs[name]())
+            for name in order:
+                row[name] = _median_run(every[name])
         check_agreement(row)
         rows.append(row)
         with jsonl.open("a") as fh:

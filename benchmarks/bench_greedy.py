@@ -7,11 +7,17 @@ its input once. Each method is reported as a multiple of the floor measured in t
 the numba kernel otherwise) and, separately, with the numba kernel; the literal
 transcription works in exact rational arithmetic (so it is run on the small sizes only).
 Every method must return the literal transcription's assignment.
+
+Times are the minimum wall time over repeated runs; on a machine shared with other work,
+where wall times include waits for the processor, the floor and ``greedy``'s default engine
+are also timed in processor time of the calling thread (``time.thread_time``, minimum over
+20 runs), which such waits do not count. The load is recorded before and after.
 Usage: ``python benchmarks/bench_greedy.py [--quick]``.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -30,11 +36,26 @@ SIZES = [(10, 9, 100), (100, 9, 1000), (200, 25, 5000), (1000, 25, 100000)]
 LITERAL_MAX_WORK = 2e8  # target visits of the exact-arithmetic transcription
 
 
+def cpu_time(fn, repeat: int = 20) -> float:
+    """The minimum processor time of the calling thread over ``repeat`` runs of ``fn``."""
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.thread_time()
+        fn()
+        best = min(best, time.thread_time() - t)
+    return best
+
+
+def _load() -> str:
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
 def main(quick: bool = False) -> int:
     from literal_algorithm1 import algorithm1
 
     sizes = SIZES[:2] if quick else SIZES
     rows = []
+    load_before = _load()
     mgc.solve(core_instance(5, 9, 20, 0), method="greedy")  # load the compiled kernel once
     for k, m, n in sizes:
         inst = core_instance(k, m, n, seed=0)
@@ -46,6 +67,8 @@ def main(quick: bool = False) -> int:
         g = best_time(lambda: mgc.solve(inst, method="greedy"))
         kernel = best_time(lambda: mgc.solve(inst, method="greedy", engine="numba"))
         lazy = best_time(lambda: mgc.solve(inst, method="lazy-greedy"))
+        floor_cpu = cpu_time(lambda: marginal_gains(inst, zero))
+        greedy_cpu = cpu_time(lambda: mgc.solve(inst, method="greedy"))
         result = mgc.solve(inst, method="greedy")
         same = result.assignment == mgc.solve(inst, method="lazy-greedy").assignment \
             == mgc.solve(inst, method="greedy", engine="numba").assignment
@@ -64,12 +87,16 @@ def main(quick: bool = False) -> int:
                      "greedy_x_floor": g / floor, "kernel_x_floor": kernel / floor,
                      "lazy_x_floor": lazy / floor,
                      "literal_x_floor": None if literal is None else literal / floor,
+                     "floor_cpu_s": floor_cpu, "greedy_cpu_s": greedy_cpu,
+                     "greedy_cpu_x_floor": greedy_cpu / floor_cpu,
                      "exact_comparisons": result.stats.get("exact_comparisons"),
                      "same_assignment": bool(same)})
         print(rows[-1], flush=True)
-    lines = ["| k, m, n | nnz | floor (one pass) | greedy (engine) | greedy, numba kernel | "
-             "lazy-greedy | literal Algorithm 1 (exact) | same answer |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [f"Load {load_before} before, {_load()} after (1, 5 and 15 minutes; 2 cores).", "",
+             "| k, m, n | nnz | floor (one pass) | greedy (engine) | greedy, numba kernel | "
+             "lazy-greedy | literal Algorithm 1 (exact) | processor time: floor, greedy | "
+             "same answer |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lit = "not run (too slow)" if r["literal_s"] is None else \
             f"{r['literal_s']:.3g} s ({r['literal_x_floor']:.0f}x)"
@@ -78,8 +105,11 @@ def main(quick: bool = False) -> int:
             f"{1e3 * r['greedy_s']:.3g} ms ({r['greedy_x_floor']:.1f}x, {r['engine']}) | "
             f"{1e3 * r['kernel_s']:.3g} ms ({r['kernel_x_floor']:.1f}x) | "
             f"{1e3 * r['lazy_s']:.3g} ms ({r['lazy_x_floor']:.1f}x) | {lit} | "
+            f"{1e3 * r['floor_cpu_s']:.3g} ms, {1e3 * r['greedy_cpu_s']:.3g} ms "
+            f"({r['greedy_cpu_x_floor']:.1f}x) | "
             f"{'yes' if r['same_assignment'] else 'NO'} |")
-    write("greedy", {"rows": rows}, "\n".join(lines))
+    write("greedy", {"rows": rows, "load_before": load_before, "load_after": _load()},
+          "\n".join(lines))
     return 0 if all(r["same_assignment"] for r in rows) else 1
 
 
