@@ -28,14 +28,16 @@ def machine() -> dict[str, Any]:
             "date": time.strftime("%Y-%m-%d")}
 
 
-def best_time(fn: Callable[[], Any], *, repeat: int = 5, budget: float = 10.0) -> float:
-    """The minimum wall time of ``fn`` over ``repeat`` runs (fewer if ``budget`` s runs out)."""
+def best_time(fn: Callable[[], Any], *, repeat: int = 5, budget: float = 10.0,
+              clock: Callable[[], float] = time.perf_counter) -> float:
+    """The minimum time of ``fn`` over ``repeat`` runs (fewer if ``budget`` s of wall time
+    runs out), by ``clock`` (wall time; ``time.thread_time``: this thread's processor time)."""
     times = []
     start = time.perf_counter()
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = clock()
         fn()
-        times.append(time.perf_counter() - t)
+        times.append(clock() - t)
         if time.perf_counter() - start > budget:
             break
     return min(times)

@@ -36,16 +36,6 @@ SIZES = [(10, 9, 100), (100, 9, 1000), (200, 25, 5000), (1000, 25, 100000)]
 LITERAL_MAX_WORK = 2e8  # target visits of the exact-arithmetic transcription
 
 
-def cpu_time(fn, repeat: int = 20) -> float:
-    """The minimum processor time of the calling thread over ``repeat`` runs of ``fn``."""
-    best = float("inf")
-    for _ in range(repeat):
-        t = time.thread_time()
-        fn()
-        best = min(best, time.thread_time() - t)
-    return best
-
-
 def _load() -> str:
     return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
@@ -67,8 +57,9 @@ def main(quick: bool = False) -> int:
         g = best_time(lambda: mgc.solve(inst, method="greedy"))
         kernel = best_time(lambda: mgc.solve(inst, method="greedy", engine="numba"))
         lazy = best_time(lambda: mgc.solve(inst, method="lazy-greedy"))
-        floor_cpu = cpu_time(lambda: marginal_gains(inst, zero))
-        greedy_cpu = cpu_time(lambda: mgc.solve(inst, method="greedy"))
+        floor_cpu = best_time(lambda: marginal_gains(inst, zero), repeat=20, clock=time.thread_time)
+        greedy_cpu = best_time(lambda: mgc.solve(inst, method="greedy"), repeat=20,
+                               clock=time.thread_time)
         result = mgc.solve(inst, method="greedy")
         same = result.assignment == mgc.solve(inst, method="lazy-greedy").assignment \
             == mgc.solve(inst, method="greedy", engine="numba").assignment
