@@ -148,6 +148,7 @@ def test_a_racer_server_that_ended_is_replaced_without_leaking_its_pipes(resourc
     inst = mgc.load(LIBRARY)
 
     def again():
+        assert portfolio._server().process is not old  # (also what ilp's prepare does)
         r = mgc.solve(inst, method="ilp")
         assert r.status is mgc.Status.OPTIMAL
 
