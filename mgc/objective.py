@@ -228,7 +228,10 @@ def best_candidates(instance: Instance, cov: np.ndarray,
     Float gains (:func:`marginal_gains`, within :func:`gain_errors` of the exact ones)
     select the contenders; the exact comparison
     (:func:`compare_gains`) decides among them, so the choice never depends on rounding.
-    ``gains`` may pass the float gains already computed.
+    Two gains that are both exactly 0.0 tie without a comparison: a float sum of terms
+    fl(q - cov)^+ >= 0 is 0 iff every term is, and fl(q - cov) is 0 iff q == cov (gradual
+    underflow). ``gains`` may pass the float gains :func:`marginal_gains` already computed
+    (no others: the shortcut needs that form).
     """
     cov = np.asarray(cov, dtype=np.float64)
     g = marginal_gains(instance, cov) if gains is None else np.asarray(gains, dtype=np.float64)
