@@ -203,12 +203,14 @@ def test_disconnected_blocks_get_one_mip_each_and_closed_ones_none():
     groups = components(inst)
     assert len(groups) == 3 and groups[-1].tolist() == [inst.n_robots - 1]
     opt = mgc.solve(inst, method="brute-force").objective
-    r = mgc.solve(inst, method="ilp", incumbents=False)
+    # race=False: plain HiGHS, raced, can prove the optimum first on a loaded machine and
+    # stop the pipeline between its component MIPs (seen under -n 2 at load 14)
+    r = mgc.solve(inst, method="ilp", incumbents=False, race=False)
     assert r.status is mgc.Status.OPTIMAL and r.objective == pytest.approx(opt)
     assert r.stats["mip_components"] == 3
     assert r.stats["component_mips"] + r.stats["components_closed_by_bound"] == 3
     assert r.stats["components_closed_by_bound"] >= 1  # the lone robot: its best trajectory
-    whole = mgc.solve(inst, method="ilp", incumbents=False, components=False)
+    whole = mgc.solve(inst, method="ilp", incumbents=False, components=False, race=False)
     assert whole.objective == pytest.approx(opt) and "component_mips" not in whole.stats
 
 
