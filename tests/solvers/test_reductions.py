@@ -203,7 +203,9 @@ def test_disconnected_blocks_get_one_mip_each_and_closed_ones_none():
     groups = components(inst)
     assert len(groups) == 3 and groups[-1].tolist() == [inst.n_robots - 1]
     opt = mgc.solve(inst, method="brute-force").objective
-    r = mgc.solve(inst, method="ilp", incumbents=False, race=False)  # the pipeline's own steps
+    # race=False: plain HiGHS, raced, can prove the optimum first on a loaded machine and
+    # stop the pipeline between its component MIPs (seen under -n 2 at load 14)
+    r = mgc.solve(inst, method="ilp", incumbents=False, race=False)
     assert r.status is mgc.Status.OPTIMAL and r.objective == pytest.approx(opt)
     assert r.stats["mip_components"] == 3
     assert r.stats["component_mips"] + r.stats["components_closed_by_bound"] == 3
