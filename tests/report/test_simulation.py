@@ -27,9 +27,14 @@ def test_every_trial_and_fig5s_steps_are_jobs_of_the_batch(tiny_batch):
     sweeps = S.study_sweeps(pl.preset)
     assert set(pl.context["jobs"]) == set(sweeps) and "fig5" in sweeps  # its own 3 rounds
     trials = sum(len(S.grid_sweep(*sw).points()) for sw in sweeps.values())
-    assert len(pl.slow) == 2 + trials and pl.jobs == []
+    shares = pl.context["shares"]  # every greedy and ilp trial of the planners' sweep again
+    assert len(shares) == 2 * 2 * len(TINY_SIMULATION["planner_robots"])
+    assert len(pl.slow) == 2 + len(shares) + trials and pl.jobs == []
     assert [j.task for j in pl.slow[:2]] == ["mgc.sim.study:fig5_task"] * 2  # the longest first
-    assert all(j.task == "simulate" for j in pl.slow[2:])
+    assert all(j.task == "mgc.report.simulation:share_task" for j in pl.slow[2:2 + len(shares)])
+    assert all(j.task == "simulate" for j in pl.slow[2 + len(shares):])
+    flown = {(j.labels["planner"], j.labels["seed"]): j.input for j in pl.context["jobs"]["planners"]}
+    assert all(j.input == flown[j.labels["planner"], j.labels["seed"]] for j in shares)
 
 
 def test_the_rows_are_run_grids(data):
@@ -44,8 +49,9 @@ def test_the_rows_are_run_grids(data):
 def test_verdicts_in_their_kinds_and_why_they_are_not_decided(data):
     cl = R.STUDY.claims(data)
     kinds = [c.kind for c in cl]
-    assert kinds[:4] == [PAPER] * 4 and kinds.count(CHECK) == 2
-    assert kinds.count(FINDING) == len(cl) - 6
+    checks = 2 + len(TINY_SIMULATION["planner_robots"])  # altitude's, and the shares' trials
+    assert kinds[:4] == [PAPER] * 4 and kinds.count(CHECK) == checks
+    assert kinds.count(FINDING) == len(cl) - 4 - checks
     fig5 = cl[3]
     assert "Fig. 5" in fig5.text and fig5.held is None and "3 rounds (6 s)" in fig5.why
     assert all(c.why.startswith("not decided by the quick preset") for c in cl if c.held is None)
@@ -115,3 +121,80 @@ def test_the_deprecated_writer(tmp_path):
     assert sorted(res["figures"]) == sorted(f"{s}.png" for s in R.FIGURES)
     assert all(c.held in (True, False, None) for c in res["claims"])
     assert "| claim | of | held? | evidence |" in res["markdown"]
+
+
+def test_the_metrics_that_explain_tracking_sit_beside_the_tracked_count(data):
+    ex = data["explain"]
+    rows = data["planners"]["rows"]
+    for p in ex["points"]:
+        sel = S.select(rows, robots=p["robots"], planner=p["planner"])
+        assert p["mean_views_per_target"] == S.summary(sel, "mean_views_per_target")
+        assert p["reacquired"]["n"] == len(sel)
+    md = R.markdown(data["fig4"], data["fig5"], data["planners"], data["altitude"],
+                    data["robustness"], R.STUDY.claims(data), 1.0, "tiny", ex)
+    head = next(ln for ln in md.splitlines() if ln.startswith("| robots | planner | tracked"))
+    assert "| views per in-view target | nearest-teammate distance (m) | targets re-acquired" \
+        in head
+    assert "| robots | trials flown by | rounds | proven optimal | greedy / OPT per round |" in md
+
+
+def test_greedys_share_of_the_optimum_on_the_same_round_instances(data):
+    ex = data["explain"]
+    assert {r["flown"] for r in ex["shares"]} == {"greedy", "ilp"}
+    for r in ex["shares"]:
+        assert r["trials"] == TINY_SIMULATION["trials"]
+        assert r["rounds"] == TINY_SIMULATION["trials"] * TINY_SIMULATION["rounds"]
+        assert r["proven"] == r["rounds"]  # ilp proves these tiny rounds optimal
+        assert 0 < r["lowest"] <= r["share"]["mean"] <= 1 + 1e-12
+        assert r["same_trials"]
+    cl = R.explain_claims(ex)
+    assert [c.kind for c in cl].count(CHECK) == len(ex["robots"])
+    assert all(c.held for c in cl if c.kind == CHECK)
+
+
+def test_share_task_flies_the_trial_and_solves_each_round_both_ways():
+    """The trial is the plain trial of its planner (same tracked count, same planned
+    objectives), and on each round ilp's proven optimum is at least greedy's objective."""
+    from mgc.sim.config import SimulationConfig
+    from mgc.sim.simulation import simulate
+
+    params = {"robots": 3, "targets": 15, "rounds": 3, "seed": 1, "planner": "greedy"}
+    rec = R.share_task(params)
+    plain = simulate(SimulationConfig.from_dict(params))
+    assert rec["mean_tracked"] == plain.summary["mean_tracked"]
+    assert rec["greedy"] == [r["planned_objective"] for r in plain.rounds]
+    assert rec["optimum_status"] == ["optimal"] * 3
+    assert all(g <= o * (1 + 1e-9) + 1e-12 for g, o in zip(rec["greedy"], rec["optimum"]))
+    ilp = R.share_task({**params, "planner": "ilp"})
+    assert ilp["optimum"] == [r["planned_objective"] for r in
+                              simulate(SimulationConfig.from_dict({**params, "planner": "ilp"})).rounds]
+    with pytest.raises(Exception, match="greedy or ilp"):
+        R.OptimumShadow("stay")
+
+
+def test_the_explanation_follows_its_intervals_and_never_credits_solving(data):
+    ex = copy.deepcopy(data["explain"])
+    k = max(ex["robots"])
+    gain = next(g for g in ex["gains"] if g["robots"] == k)
+    ilp = next(p for p in ex["points"] if p["robots"] == k and p["planner"] == "ilp")
+
+    def solving():
+        return next(c for c in R.explain_claims(ex) if c.text.startswith("ilp's extra"))
+
+    gain["tracked_relative"] = {"mean": 0.2, "low": 0.15, "high": 0.25, "n": 20}
+    gain["shortfall"] = {"mean": 0.012, "low": 0.009, "high": 0.015, "n": 20}
+    assert solving().held is True
+    gain["shortfall"] = {"mean": 0.4, "low": 0.3, "high": 0.5, "n": 20}
+    assert solving().held is False  # solving could explain the whole gain
+    gain["shortfall"] = {"mean": 0.2, "low": 0.1, "high": 0.3, "n": 20}
+    assert solving().held is None
+    ilp["mean_views_per_target_minus_greedy"] = {"mean": -0.3, "low": -0.35, "high": -0.25}
+    ilp["mean_nearest_robot_distance_minus_greedy"] = {"mean": 1.0, "low": 0.8, "high": 1.2}
+    spread = next(c for c in R.explain_claims(ex) if c.text.startswith("ilp spreads"))
+    assert spread.held is True
+    text = R.explain_text(ex, R.explain_claims(ex))
+    assert "not credited to better per-round solving" in text  # undecided: no credit
+    gain["shortfall"] = {"mean": 0.012, "low": 0.009, "high": 0.015, "n": 20}
+    text = R.explain_text(ex, R.explain_claims(ex))
+    assert text.endswith("So the gain comes from spreading the robots, not from better "
+                         "per-round solving.")
