@@ -6,7 +6,7 @@ tables, plan, analyse, claims, write), registered like a method: mgc's own
 (:mod:`~mgc.report.optimum` greedy against the optimum, :mod:`~mgc.report.adversarial` the
 tight families and the worst counterexamples, :mod:`~mgc.report.theory` Theorem 1,
 :mod:`~mgc.report.sensing` Fig. 1(c) and Section VII-A, :mod:`~mgc.report.simulation`
-Section VI), then entry points of the group ``mgc.studies``, then :func:`register_study`.
+Section VI, :mod:`~mgc.report.communication` planning under a radio range), then entry points of the group ``mgc.studies``, then :func:`register_study`.
 :mod:`~mgc.report.document` is the report as data (Markdown, HTML, the output folder),
 :mod:`~mgc.report.tasks` the warmed-up solve task, :mod:`~mgc.report.reproduce` the run, and
 :mod:`~mgc.report.sensing_checks` the sensing model's measurements behind its docstrings.
@@ -21,7 +21,7 @@ from mgc._lazy import lazy_exports
 #: mgc's own studies, in the report's order (modules of this package, each with a ``STUDY``).
 #: Here rather than in :mod:`~mgc.report.study` so that ``mgc reproduce --help`` reads it
 #: without importing anything (every CLI command builds that parser).
-BUILTIN = ("optimum", "adversarial", "theory", "sensing", "simulation")
+BUILTIN = ("optimum", "adversarial", "theory", "sensing", "simulation", "communication")
 
 _EXPORTS = {
     "reproduce": "mgc.report.reproduce",

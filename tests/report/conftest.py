@@ -30,8 +30,12 @@ TINY_SIMULATION = {"trials": 2, "rounds": 2, "targets": 10, "robots": (1, 2),
                    "planner_robots": (2,), "altitudes": (2.0, 4.0), "motions": ("random-walk",),
                    "estimators": (), "robust_robots": (1, 2), "robust_speeds": (0.5, 1.0),
                    "fig5_rounds": 3, "fig5_trials": 2}
+TINY_COMMUNICATION = {"trials": 2, "rounds": 2, "robots": 3, "targets": 10,
+                      "factors": (0.0, 2.0, float("inf")),
+                      "methods": ("info-greedy", "distributed-greedy", "cbba", "independent")}
 TINY = {"optimum": TINY_OPTIMUM, "adversarial": TINY_ADVERSARIAL, "theory": TINY_THEORY,
-        "sensing": TINY_SENSING, "simulation": TINY_SIMULATION}
+        "sensing": TINY_SENSING, "simulation": TINY_SIMULATION,
+        "communication": TINY_COMMUNICATION}
 
 
 @pytest.fixture(scope="session")

@@ -37,8 +37,8 @@ def test_the_script_lists_the_studies_and_their_documents(capsys):
         assert out.count(f"{key}: ") == 1
     docs = s.documents()
     assert set(docs) == {"sensing_validation", "sensing_fig1c", "sensing_tradeoff",
-                         "sensing_approximation", "sim_study"}
-    assert docs["sim_study"][0] == "simulation"
+                         "sensing_approximation", "sim_study", "comm_study"}
+    assert docs["sim_study"][0] == "simulation" and docs["comm_study"][0] == "communication"
     with pytest.raises(SystemExit, match="unknown document"):
         s.write_document("nope")
     with pytest.raises(SystemExit) as exc:

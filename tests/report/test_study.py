@@ -72,8 +72,8 @@ def squares():
     unregister_study("squares")
 
 
-def test_the_five_sections_are_studies_in_the_reports_order():
-    assert studies()[:5] == list(BUILTIN)
+def test_the_builtin_sections_are_studies_in_the_reports_order():
+    assert studies()[:len(BUILTIN)] == list(BUILTIN)
     for key in BUILTIN:
         s = study_info(key)
         assert isinstance(s, Study) and s.key == key and s.title
