@@ -4,7 +4,7 @@
 The paper assumes that "the robots can communicate amongst each other at all times"
 (Tokekar, Isler and Franchi, IROS 2014, Section II) and names communication constraints as
 future work. This study flies the paper's setting (8 robots, 50 targets up to 0.5 m/s,
-rounds of 2 s) with the simulator's radios (:mod:`mgc.sim.communication`): robots hear each
+rounds of 2 s; the full preset's trials are 30 rounds, :data:`FULL`) with the simulator's radios (:mod:`mgc.sim.communication`): robots hear each
 other within a range of 0, 1, 2 and 5 footprint diameters (the disc footprint at the
 start altitude: 2 x 2.02 m at 3.5 m) or always (``complete``: the infinite range). Each
 robot keeps its own tracks from its own measurements and those its neighbours share
@@ -36,7 +36,6 @@ ratio ``1 / (1 + alpha)``, and the planning seconds per robot). The verdicts
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -49,7 +48,7 @@ from mgc.files import write_text_atomic
 from mgc.plotting import axis_labels, color, figure, legend, marker
 from mgc.report.comm_trials import SCALARS, comm_task
 from mgc.report.document import CHECK, FINDING, KIND_NAMES, Claim, Figure, Output, Section, Table
-from mgc.report.simulation import significant, verdict
+from mgc.report.simulation import significant, verdict, write_study_json
 from mgc.report.study import Study, StudyPlan, records
 from mgc.sim import study as S
 from mgc.sim.config import SimulationConfig
@@ -291,7 +290,7 @@ def plot_range(data: Mapping[str, Any], path: Path, *, dpi: float | None = None)
                 y = np.array([q[key]["mean"] for q in sel])
                 err = np.array([[q[key]["mean"] - q[key]["low"], q[key]["high"] - q[key]["mean"]]
                                 for q in sel]).T
-                ax.errorbar(x + 0.04 * (i - len(p["methods"]) / 2), y, yerr=err,
+                ax.errorbar(x + 0.07 * (i - (len(p["methods"]) - 1) / 2), y, yerr=err,
                             color=color(i + len(data["central"])), marker=marker(i), label=m)
             ax.set_xticks(x, labels)
         axis_labels(a, "communication range (footprint diameters)", "targets tracked (count)")
@@ -353,10 +352,7 @@ def _write(data: Mapping[str, Any], folder: Path, formats: Sequence[str], dpi: f
            command: str, cl: Sequence[Claim]) -> tuple[list[str], str]:
     names = [plot_range(data, folder / f"comm_range.{fmt}", dpi=dpi).name for fmt in formats]
     write_table(_trial_table(data), folder / "comm_trials.csv")
-    doc = {"command": command, **data,
-           "claims": [{"claim": c.text, "kind": c.kind, "held": c.held, "evidence": c.evidence,
-                       "why": c.why} for c in cl]}
-    write_text_atomic(folder / "comm_study.json", json.dumps(S.json_ready(doc), indent=1) + "\n")
+    write_study_json(folder / "comm_study.json", command, data, cl)
     return names + list(TABLES), markdown(data, cl, command, data.get("seconds"))
 
 
@@ -396,8 +392,8 @@ class CommunicationStudy(Study):
         text = [
             "The paper assumes every robot hears every other (Section II). Here each robot "
             "keeps its own tracks from its measurements and those its neighbours share within "
-            f"a radio range of 0, 1, 2 or 5 footprint diameters (d = {data['diameter']:.2f} m) "
-            "or always, and plans with a decentralised method of `mgc.solvers.decentralised` "
+            f"a radio range of {', '.join(range_label(f) for f in p['factors'])} (footprint "
+            f"diameters d = {data['diameter']:.2f} m; inf: every robot in range), and plans with a decentralised method of `mgc.solvers.decentralised` "
             "over the round's network; central greedy and ilp (the team's tracks) are the "
             "references. A claim holds when its paired 95% interval is on the claimed side.",
             f"{p['trials']} trials a point, {p['rounds']} rounds a trial"

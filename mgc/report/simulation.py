@@ -55,7 +55,8 @@ from mgc.studies.store import write_table
 __all__ = ["QUICK", "FULL", "PAPER_ROUNDS", "FIGURES", "TABLES", "EXPLAIN", "SimulationStudy",
            "STUDY", "claims", "verdict", "significant", "plot_fig4", "plot_fig5", "plot_planners",
            "plot_altitude", "markdown", "write_simulation_section", "study_document",
-           "OptimumShadow", "share_task", "explain_from_rows", "explain_claims"]
+           "OptimumShadow", "share_task", "explain_from_rows", "explain_claims",
+           "explain_text", "write_study_json"]
 
 #: Presets: :data:`mgc.sim.study.QUICK` and ``FULL``.
 QUICK = S.QUICK
@@ -677,11 +678,19 @@ def _paths(study: Mapping[str, Any], folder: Path, formats: Sequence[str], dpi: 
     md = markdown(study["fig4"], study["fig5"], study["planners"], study["altitude"],
                   study["robustness"], cl, study.get("seconds", 0.0), command,
                   study.get("explain"))
-    doc = {"command": command, **study,
+    write_study_json(folder / "sim_study.json", command, study, cl)
+    return names + list(TABLES), md
+
+
+def write_study_json(path: Path, command: str, data: Mapping[str, Any], cl: Sequence[Claim]
+                     ) -> Path:
+    """A study's numbers (without its trials' rows, :func:`mgc.sim.study.json_ready`), the
+    command that made them and its claims, as JSON at ``path``."""
+    doc = {"command": command, **data,
            "claims": [{"claim": c.text, "kind": c.kind, "held": c.held, "evidence": c.evidence,
                        "why": c.why} for c in cl]}
-    write_text_atomic(folder / "sim_study.json", json.dumps(S.json_ready(doc), indent=1) + "\n")
-    return names + list(TABLES), md
+    write_text_atomic(path, json.dumps(S.json_ready(doc), indent=1) + "\n")
+    return path
 
 
 class SimulationStudy(Study):
