@@ -67,7 +67,7 @@ def test_the_verdicts(data):
     within = [c for c in cl if "tracks within 5% of central greedy" in c.text]
     assert len(within) == len(TINY_COMMUNICATION["methods"])
     assert all("twice the footprint diameter (8.08 m)" in c.text for c in within)
-    assert sum("predicts the loss" in t for t in texts) == 2
+    assert sum("predicts the loss" in t for t in texts) == 3
     checks = [c for c in cl if c.kind == CHECK]
     assert len(checks) == 2 and all(c.held for c in checks)  # the complete graph: greedy's
     assert {c.kind for c in cl} == {FINDING, CHECK}
