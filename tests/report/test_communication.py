@@ -80,8 +80,8 @@ def test_a_verdict_follows_its_interval(data):
     q = next(q for q in d["points"] if q["factor"] == 2.0 and q["planner"] == "cbba")
 
     def verdict():
-        return next(c for c in C.claims(d) if c.text.endswith("cbba tracks within 5% of "
-                                                               "central greedy")).held
+        return next(c for c in C.claims(d) if "cbba tracks within 5% of central greedy"
+                    in c.text).held
 
     q["tracked_relative"] = {"mean": -0.01, "low": -0.03, "high": 0.01, "n": 20}
     assert verdict() is True
