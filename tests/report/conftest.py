@@ -31,8 +31,12 @@ TINY_SIMULATION = {"trials": 2, "rounds": 2, "targets": 10, "robots": (1, 2),
                    "estimators": (), "robust_robots": (1, 2), "robust_speeds": (0.5, 1.0),
                    "fig5_rounds": 3, "fig5_trials": 2}
 TINY_TRIAL = {"trials": 2, "rounds": 2, "robots": 2, "targets": 10}
+TINY_COMMUNICATION = {"trials": 2, "rounds": 2, "robots": 3, "targets": 10,
+                      "factors": (0.0, 2.0, float("inf")),
+                      "methods": ("info-greedy", "distributed-greedy", "cbba", "independent")}
 TINY = {"optimum": TINY_OPTIMUM, "adversarial": TINY_ADVERSARIAL, "theory": TINY_THEORY,
-        "sensing": TINY_SENSING, "simulation": TINY_SIMULATION, "trial": TINY_TRIAL}
+        "sensing": TINY_SENSING, "simulation": TINY_SIMULATION,
+        "communication": TINY_COMMUNICATION, "trial": TINY_TRIAL}
 
 
 @pytest.fixture(scope="session")
