@@ -28,8 +28,14 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 @pytest.fixture(autouse=True, scope="session")
 def _store_key_folder(tmp_path_factory):
     """Study stores sign their rows with a key of this test session, not the user's
-    (:func:`mgc.studies.checks.store_key`); commands run in subprocesses inherit it."""
-    os.environ.setdefault("MGC_STATE_DIR", str(tmp_path_factory.mktemp("state")))
+    (:func:`mgc.studies.checks.store_key`); commands run in subprocesses inherit it. One key
+    for all of the session's workers (pytest-xdist: the folder above each worker's temporary
+    root; the key is created atomically), so a store one worker filled is authentic to the
+    others (tests/report shares one; with a key per worker its unchecked rows were computed
+    again)."""
+    root = tmp_path_factory.getbasetemp()
+    shared = root.parent if os.environ.get("PYTEST_XDIST_WORKER") else root
+    os.environ.setdefault("MGC_STATE_DIR", str(shared / "state"))
     yield
 
 
