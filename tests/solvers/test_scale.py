@@ -80,7 +80,11 @@ CASES = [(family, inst) for family, group in FAMILIES.items() for inst in group]
 
 
 def _solve(inst: mgc.Instance, method: str) -> mgc.Result:
-    return mgc.solve(inst, method=method)
+    # ilp's race with plain HiGHS returns whichever side proves first: the same optimum to
+    # 1e-9 but not always the same bits (a run at load 10-15 saw a bound 2e-10 apart), so
+    # the bit-for-bit checks here run the pipeline alone; tests/solvers/test_portfolio.py
+    # covers the race.
+    return mgc.solve(inst, method=method, **({"race": False} if method == "ilp" else {}))
 
 
 def _same_up_to(r1: mgc.Result, rc: mgc.Result, c: float, *, obj_rel: float, bound_rel: float,
