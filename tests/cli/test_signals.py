@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import signal
+import sqlite3
 import subprocess
 import sys
 import time
@@ -38,6 +39,20 @@ def _start(args, **kw):
     return subprocess.Popen([sys.executable, "-m", "mgc", *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, text=True,
                             preexec_fn=_default_sigint, **kw)
+
+
+def _wait_for_claims(store, seconds=120.0):
+    """Until the store records a job being computed (read-only: polling must not create it)."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        try:
+            with sqlite3.connect(f"file:{store}?mode=ro", uri=True, timeout=1) as db:
+                if db.execute("SELECT count(*) FROM claims").fetchone()[0]:
+                    return
+        except sqlite3.Error:
+            pass
+        time.sleep(0.2)
+    raise AssertionError(f"no job started within {seconds} s")
 
 
 def _stop(proc, sig, after):
@@ -138,8 +153,8 @@ def test_search_on_workers_stops_promptly_and_keeps_its_results(tmp_path):
     store = tmp_path / "s.sqlite"
     proc = _start(["search", "--sizes", "2x2x2,2x2x3,3x3x6,3x3x7", "--solves", "100000", "--workers", "2",
                    "--store", str(store), "--no-progress"], start_new_session=True)
-    time.sleep(6.0)
-    rc, err, latency, alive = _stop(proc, signal.SIGINT, 0)
+    _wait_for_claims(store)  # searches are running (after 6 s at load 14, none had started)
+    rc, err, latency, alive = _stop(proc, signal.SIGINT, 1.0)
     assert rc == 130 and latency < 10 and not alive, (rc, latency, err)
     assert len(err.strip().splitlines()) == 1 and "in the store" in err
     assert os.path.exists(store)
