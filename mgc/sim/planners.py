@@ -56,6 +56,7 @@ from mgc.instance import Instance
 from mgc.motion.primitives import Primitives
 from mgc.network import Network as Graph
 from mgc.objective import evaluate
+from mgc.result import Status
 from mgc.sim import registry
 from mgc.sim.beliefs import Belief
 from mgc.sim.communication import Network
@@ -88,7 +89,8 @@ __getattr__ = moved(__name__, {"round_instance": "mgc.sim.objectives:round_insta
 class Plan:
     """A planner's choice: ``assignment`` ``(k,)`` (trajectory index within each robot's
     candidates), its planned ``objective`` and the planner's ``bound`` on the optimum (None
-    when it has none), ``status`` (a :class:`mgc.Status` value, or ``"baseline"``),
+    when it has none), ``status`` (a :class:`mgc.Status` value: a baseline's choice is
+    ``"approximate"``, an assignment without a claim),
     ``seconds`` spent planning, the planner's ``message``, and ``stats``: what else the
     planner counts (messages sent, rounds of communication, ...), recorded with the round
     when there is any (JSON values)."""
@@ -100,6 +102,14 @@ class Plan:
     seconds: float
     message: str = ""
     stats: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.status not in _STATUSES:
+            raise InvalidArgumentError("status", self.status,
+                                       f"a plan's status is one of {', '.join(_STATUSES)}")
+
+
+_STATUSES = tuple(s.value for s in Status)
 
 
 @dataclass(frozen=True, eq=False)
@@ -392,7 +402,7 @@ class _Baseline(Planner):
         t0 = time.perf_counter()
         a = self._choose(cands, rng)
         value = evaluate(instance, a)
-        return Plan(a, float(value), None, "baseline", time.perf_counter() - t0)
+        return Plan(a, float(value), None, Status.APPROXIMATE.value, time.perf_counter() - t0)
 
 
 class RandomPlanner(_Baseline):

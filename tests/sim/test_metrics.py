@@ -59,9 +59,9 @@ def test_start_forgets_and_the_kind_is_checked():
 def test_a_planners_stats_are_recorded_with_its_round():
     m = Metrics()
     m.start(DiscSensor(), rounds=2, steps=1)
-    plain = m.round(0, 0.0, Plan(np.zeros(1, int), 0.0, None, "baseline", 0.0), 0.0,
+    plain = m.round(0, 0.0, Plan(np.zeros(1, int), 0.0, None, "approximate", 0.0), 0.0,
                     candidates=9, planned_targets=0)
-    talk = m.round(1, 2.0, Plan(np.zeros(1, int), 0.0, None, "baseline", 0.0,
+    talk = m.round(1, 2.0, Plan(np.zeros(1, int), 0.0, None, "approximate", 0.0,
                                 stats={"messages": 12}), 0.0, candidates=9, planned_targets=0)
     assert "planner_stats" not in plain and talk["planner_stats"] == {"messages": 12}
 
@@ -75,7 +75,7 @@ def test_what_explains_tracking_views_spacing_and_reacquisitions():
     rng = np.random.default_rng(0)
     m.step(1, sensor.observe(0.1, robots, targets, rng), targets, held=2, reacquired=1)
     m.step(2, sensor.observe(0.2, robots, targets, rng), targets, held=2)
-    rec = m.round(0, 0.0, Plan(np.zeros(2, int), 1.0, None, "baseline", 0.0), 1.0,
+    rec = m.round(0, 0.0, Plan(np.zeros(2, int), 1.0, None, "approximate", 0.0), 1.0,
                   candidates=18, planned_targets=2)
     assert m.views[1] == 3 and m.tracked[1] == 2
     assert rec["views_per_target"] == pytest.approx(1.5)  # 6 views of 4 in-view target-steps
@@ -87,7 +87,7 @@ def test_what_explains_tracking_views_spacing_and_reacquisitions():
     alone = Metrics()
     alone.start(sensor, rounds=1, steps=1, robots=1)
     alone.step(1, sensor.observe(0.1, robots[:1], targets, rng), targets, held=1)
-    one = alone.round(0, 0.0, Plan(np.zeros(1, int), 0.0, None, "baseline", 0.0), 0.0,
+    one = alone.round(0, 0.0, Plan(np.zeros(1, int), 0.0, None, "approximate", 0.0), 0.0,
                       candidates=9, planned_targets=0)
     assert one["nearest_robot_distance"] is None and one["views_per_target"] == 1.0
 

@@ -40,7 +40,7 @@ def test_solver_planner_keeps_the_result_and_baselines_are_what_they_say():
     assert opt.objective >= g.objective - 1e-12 >= opt.objective / 2 - 1e-12
     assert g.objective == pytest.approx(mgc.evaluate(inst, g.assignment))
     stay = StayPlanner().plan(inst, cands, rng)
-    assert np.array_equal(stay.assignment, cands.stay) and stay.status == "baseline"
+    assert np.array_equal(stay.assignment, cands.stay) and stay.status == "approximate"
     assert stay.bound is None and stay.objective == pytest.approx(mgc.evaluate(inst, stay.assignment))
     picks = np.array([RandomPlanner().plan(inst, cands, rng).assignment for _ in range(200)])
     assert (picks >= 0).all() and (picks < cands.counts()).all()

@@ -278,7 +278,7 @@ def test_an_installed_plugin_is_found_by_name_and_loaded_when_needed(clean, tmp_
     assert "mgc_fake_sim_plugin" not in sys.modules  # listed without importing it
     res = Simulation(SimulationConfig.from_dict({"planner": "still", "rounds": 2,
                                                  "still_note": "hi"})).run()
-    assert {r["planner_status"] for r in res.rounds} == {"baseline"}
+    assert {r["planner_status"] for r in res.rounds} == {"approximate"}
     assert main(["simulate", "--planner", "still", "--rounds", "1", "-p", "still_note=x",
                  "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["config"]["planner"] == "still"
