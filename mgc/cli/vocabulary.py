@@ -19,7 +19,8 @@ import argparse
 import sys
 from dataclasses import dataclass
 
-__all__ = ["Word", "WORDS", "ALIASES", "RETIRED", "GENERATOR_FLAGS", "CountOrPlacement", "apply", "markdown_table", "word"]
+__all__ = ["Word", "WORDS", "ALIASES", "RETIRED", "GENERATOR_FLAGS", "CountOrPlacement", "apply", "markdown_table", "word",
+           "walk"]
 
 
 @dataclass(frozen=True)
@@ -145,17 +146,19 @@ def _alias(parser: argparse.ArgumentParser, prog: str, old: str, new: str) -> No
         action.help = f"{action.help} ({old}: deprecated)"
 
 
-def _walk(parser: argparse.ArgumentParser, path: tuple[str, ...]):
+def walk(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()):
+    """``(path, parser)`` of ``parser`` and every sub-command's parser below it (``path``: the
+    command words that lead there)."""
     yield path, parser
     for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):
             for name, sub in action.choices.items():
-                yield from _walk(sub, path + (name,))
+                yield from walk(sub, path + (name,))
 
 
 def apply(parser: argparse.ArgumentParser) -> None:
     """Add every old spelling of :data:`ALIASES` to the ``mgc`` parser tree."""
-    parsers = dict(_walk(parser, ()))
+    parsers = dict(walk(parser, ()))
     for (path, old), new in ALIASES.items():
         if path in parsers:
             _alias(parsers[path], "mgc " + " ".join(path), old, new)

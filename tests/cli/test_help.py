@@ -23,17 +23,10 @@ import sys
 import pytest
 
 from mgc.cli import build_parser
+from mgc.cli.vocabulary import walk
 
 
-def _walk(parser: argparse.ArgumentParser, path: tuple[str, ...]):
-    yield path, parser
-    for action in parser._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            for name, sub in action.choices.items():
-                yield from _walk(sub, path + (name,))
-
-
-PARSERS = dict(_walk(build_parser(), ("mgc",)))
+PARSERS = dict(walk(build_parser(), ("mgc",)))
 _SKIP = (argparse._SubParsersAction, argparse._HelpAction, argparse._VersionAction)
 
 
@@ -292,9 +285,9 @@ def test_every_flag_of_the_vocabulary_means_the_same_everywhere(path):
 def test_an_old_spelling_is_an_alias_with_one_deprecation_line(path, old, capsys):
     new = vocabulary.ALIASES[(path, old)]
     parser = build_parser()
-    action = dict(_walk(parser, ("mgc",)))[("mgc", *path)]._option_string_actions[old]
+    action = dict(walk(parser, ("mgc",)))[("mgc", *path)]._option_string_actions[old]
     assert new in action.option_strings and action.dest == \
-        dict(_walk(parser, ("mgc",)))[("mgc", *path)]._option_string_actions[new].dest
+        dict(walk(parser, ("mgc",)))[("mgc", *path)]._option_string_actions[new].dest
     # Call it as argparse would: one line on stderr, naming both spellings, and the value set.
     import argparse as _argparse
 
