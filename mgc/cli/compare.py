@@ -1,4 +1,6 @@
-"""``mgc compare FILES|DIRS... --methods greedy,lazy-greedy,ilp,lp [--json | --csv] [--plot FILE]``.
+"""``mgc compare``: several methods on many instance files or folders; ratios to the best known.
+
+``mgc compare FILES|DIRS... --methods greedy,lazy-greedy,ilp,lp [--json | --csv] [--plot FILE]``
 
 A directory stands for the instance files under it (``mgc compare instances/geometric/``).
 The table has one row per file and method, then one line per method: mean, median and worst

@@ -1,5 +1,7 @@
-"""``mgc verify RESULT.json INSTANCE.json [--json] [--strict] [--no-lp] [--enumerate N]
-[--no-resolve] [--resolve-time-limit S]``.
+"""``mgc verify``: check a result file against its instance and prove its bound and status.
+
+``mgc verify RESULT.json INSTANCE.json [--json] [--strict] [--no-lp] [--enumerate N]
+[--no-resolve] [--resolve-time-limit S]``
 
 Checks a result file (``mgc solve ... -o RESULT.json``) against its instance with
 :func:`mgc.verify.verify`: the instance's content hash matches the result's, the fields fit

@@ -1,4 +1,6 @@
-"""``mgc worst --sizes 2x2x2,2x2x4 --methods greedy,local-search,lp [--levels L] [--json]``;
+"""Each method's worst ratio at each size, and whether it is proven: ``mgc worst``.
+
+``mgc worst --sizes 2x2x2,2x2x4 --methods greedy,local-search,lp [--levels L] [--json]``;
 ``mgc worst --methods info-greedy --graphs all --sizes 4x2x4`` for every information graph.
 
 Sizes are checked before any work, as ``mgc search`` checks them (``--force`` for sizes above

@@ -10,6 +10,7 @@ from a :class:`SimulationConfig` through the registry of component names
 (:mod:`~mgc.sim.registry`), from which the config's checks, ``mgc simulate``'s options and
 the docs derive:
 
+=============================  ==============================================================
 :mod:`~mgc.sim.world`          :class:`World` -- the rectangle with reflecting walls
 :mod:`~mgc.sim.targets`        :class:`TargetMotion` -- the paper's model, constant velocity,
                                correlated random walk
@@ -33,6 +34,7 @@ the docs derive:
 :mod:`~mgc.sim.plots`          figures and animations of a trial (``--plot``, ``--animate``)
 :mod:`~mgc.sim.player`         the self-contained HTML player of a trial
 :mod:`~mgc.sim.sweep`          grids of trials on :mod:`mgc.studies` (``mgc sweep``)
+=============================  ==============================================================
 
 >>> from mgc.sim import simulate
 >>> res = simulate(robots=2, targets=10, rounds=3, seed=0)

@@ -278,5 +278,6 @@ def check_footprint(world: float, highest: float, sensor: Any, fov: float | None
             f"{2 * radius:.3g} m{angle}")
 
 
-SimulationConfig.__doc__ = (SimulationConfig.__doc__ or "") + "\n".join(
-    "    " + line for line in registry.parameters_table(plugins=False).splitlines()) + "\n"
+SimulationConfig.__doc__ = (SimulationConfig.__doc__ or "").rstrip() + "\n\n" + "\n".join(
+    ("    " + line).rstrip() for line in registry.parameters_table(plugins=False, rst=True)
+    .splitlines()) + "\n"

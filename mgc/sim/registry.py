@@ -641,16 +641,26 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
-def parameters_table(params: Iterable[Param] | None = None, *, plugins: bool = True) -> str:
+def parameters_table(params: Iterable[Param] | None = None, *, plugins: bool = True,
+                     rst: bool = False) -> str:
     """The Markdown table of the parameters (docs; ``mgc simulate --help`` says the same):
     ``params`` (default: every parameter, those of installed plugins unless
-    ``plugins=False``)."""
-    rows = ["| parameter | part | type | default | meaning |", "|---|---|---|---|---|"]
+    ``plugins=False``); with ``rst``, the same rows as a reStructuredText list table (for
+    docstrings, which Sphinx reads)."""
+    head = ("parameter", "part", "type", "default", "meaning")
+    rows = []
     for p in (parameters(plugins=plugins) if params is None else params):
         default = p.default_text if p.default is None and p.default_text else repr(p.default)
-        rows.append(f"| `{p.name}` | {p.group} | {p.type} | {_cell(str(default))} | "
-                    f"{_cell(help_text(p, plugins=plugins))} |")
-    return "\n".join(rows)
+        rows.append((p.name, p.group, p.type, str(default), help_text(p, plugins=plugins)))
+    if rst:
+        out = [".. list-table::", "   :header-rows: 1", ""]
+        for i, row in enumerate([head, *rows]):
+            cells = [f"``{c}``" if i and j in (0, 3) else str(c) for j, c in enumerate(row)]
+            out += [f"   * - {cells[0]}", *(f"     - {c}" for c in cells[1:])]
+        return "\n".join(out)
+    lines = ["| " + " | ".join(head) + " |", "|---|---|---|---|---|"]
+    lines += [f"| `{n}` | {g} | {t} | {_cell(d)} | {_cell(h)} |" for n, g, t, d, h in rows]
+    return "\n".join(lines)
 
 
 def components_table() -> str:

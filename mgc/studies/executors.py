@@ -110,6 +110,7 @@ class _LocalPool(ProcessPoolExecutor):
                              initargs=(os.getpid(),))
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
+        """Run ``fn(*args, **kwargs)`` on a worker; the future holds its result."""
         with _signals_blocked():  # workers (and the forkserver) are started here, on demand
             return super().submit(fn, *args, **kwargs)
 
@@ -134,6 +135,8 @@ class InlineExecutor(Executor):
     """Runs each submitted call at once, in this process; returns a finished Future."""
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
+        """Run ``fn(*args, **kwargs)`` now, in this process; the future holds its result or
+        its exception."""
         future: Future = Future()
         try:
             future.set_result(fn(*args, **kwargs))
@@ -166,6 +169,7 @@ class DaskExecutor(Executor):
         self._down_since: float | None = None
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
+        """Run ``fn(*args, **kwargs)`` on the Dask cluster; the future holds its result."""
         future = self._inner.submit(fn, *args, **kwargs)
         self._futures.append(future)
         if len(self._futures) > 1024:

@@ -114,7 +114,9 @@ def test_the_parameters_and_components_tables_are_the_docs():
     comps = registry.components_table()
     assert "| sensor | `camera` |" in comps and "`fov`" in comps
     assert "| planner | `<mgc.solve method>` |" in comps
-    assert "| `window` | estimator | int | 5 |" in SimulationConfig.__doc__
+    doc = SimulationConfig.__doc__  # the same rows as an RST list table (Sphinx reads it)
+    assert ".. list-table::" in doc and "* - ``window``\n         - estimator\n         - int\n" \
+        "         - ``5``" in doc
 
 
 def test_unknown_roles_parameters_and_components_are_one_clear_error():
