@@ -108,12 +108,26 @@ def _port(profile: Path, proc: subprocess.Popen, timeout: float) -> int:
     raise TimeoutError("chromium did not open its debugging port")
 
 
+def _stop_group(pgid: int, profile: Path) -> None:
+    """End Chromium's helper processes (its session's group) and empty its profile: a helper
+    still writing into the profile made the folder's removal fail ("Directory not empty")."""
+    try:
+        os.killpg(pgid, 9)
+    except (ProcessLookupError, PermissionError):
+        pass
+    for _ in range(50):
+        shutil.rmtree(profile, ignore_errors=True)
+        if not profile.exists():
+            return
+        time.sleep(0.1)
+
+
 @contextlib.contextmanager
 def chromium_page(timeout: float = 60.0) -> Iterator[Page]:
     """A :class:`Page` of a headless Chromium started for the block and stopped after it."""
     import websocket
 
-    with tempfile.TemporaryDirectory(prefix="mgc-chromium-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="mgc-chromium-", ignore_cleanup_errors=True) as tmp:
         profile = Path(tmp)
         proc = subprocess.Popen([CHROMIUM, *FLAGS, f"--user-data-dir={profile}", "about:blank"],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -141,3 +155,4 @@ def chromium_page(timeout: float = 60.0) -> Iterator[Page]:
             except subprocess.TimeoutExpired:
                 os.killpg(proc.pid, 9)
                 proc.wait(timeout=15)
+            _stop_group(proc.pid, profile)
