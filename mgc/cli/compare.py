@@ -228,11 +228,7 @@ def run(args: argparse.Namespace) -> int:
         for r in report.rows:
             if r["error"]:
                 print(f"error: {r['instance']} {r['method']}: {r['error']}")
-        failed = (f" ({report.failed} not stored: the cluster or the machine failed under them)"
-                  if report.failed else "")
-        again = (f" ({report.recomputed} of them stored rows that failed their check)"
-                 if report.recomputed else "")
-        print(f"{len(report.rows)} jobs: {report.computed} computed{again}, {report.from_store} "
-              f"from the store, {report.errors} errors{failed}, {report.seconds:.2f} s; "
-              f"store: {_where(store_path)}")
+        from mgc.cli._table import run_counts
+
+        print(f"{run_counts(report, 'jobs')}; store: {_where(store_path)}")
     return 1 if report.errors else 0  # a job failed: exit 1 after writing what finished

@@ -41,7 +41,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import json
 
-    from mgc.cli._table import print_table
+    from mgc.cli._table import print_table, run_counts
     from mgc.cli.simulate import check_table_path
     from mgc.sim.sweep import Sweep, aggregate, run_sweep
     from mgc.studies.comparison import DEFAULT_STORE
@@ -84,11 +84,5 @@ def run(args: argparse.Namespace) -> int:
     for r in report.rows:
         if r["error"]:
             print(f"error: trial {r['trial']} seed {r['seed']}: {r['error']}")
-    again = (f" ({report.recomputed} of them stored rows that failed their check)"
-             if report.recomputed else "")
-    failed = (f" ({report.failed} not stored: the cluster or the machine failed under them)"
-              if report.failed else "")
-    print(f"{len(report.rows)} trials: {report.computed} computed{again}, {report.from_store} "
-          f"from the store, {report.errors} errors{failed}, {report.seconds:.2f} s"
-          + (f"; table written to {args.out}" if args.out else ""))
+    print(run_counts(report, "trials") + (f"; table written to {args.out}" if args.out else ""))
     return 1 if report.errors else 0
