@@ -100,8 +100,11 @@ def solve(instance: Instance, *, method: str | Method | Callable[..., Any] = "gr
         bound meets its objective is reported ``optimal``; ``feasible`` only comes from an
         exact method stopped by a limit.
 
-    Registered methods
-    ------------------
+    Notes
+    -----
+    The registered methods (numpydoc has no section of that name; ``mgc methods`` prints the
+    same list):
+
     {methods}
     """
     if not isinstance(instance, Instance):
@@ -132,6 +135,7 @@ def _method_list() -> str:
         lines.append(f"``{m.name}`` ({m.kind})")
         lines += textwrap.wrap(f"{m.summary}. Guarantee: {m.guarantee.statement}.", 84,
                                initial_indent="    ", subsequent_indent="    ")
+    lines.append("")
     lines += textwrap.wrap("Methods of installed plugins (entry point group ``mgc.methods``) "
                            "and of :func:`register_method` are listed by ``mgc methods``.", 88)
     return "\n    ".join(lines)
