@@ -34,7 +34,7 @@ from collections.abc import Callable
 from typing import Any
 
 from mgc.errors import SolverError
-from mgc.solvers._worker import read_message, write_message
+from mgc.solvers._messages import read_message, write_message
 
 __all__ = ["GRACE", "abandon", "abandoned_threads", "run_in_child", "prepare_child", "use_child",
            "Deadline"]

@@ -14,7 +14,7 @@ its standard input until it closes, one at a time:
     check) and answers ``("stopped",)``; ignored when no solve is under way (its answer
     was relayed already), so every solve gets exactly one final message.
 
-Messages are length-prefixed pickles (:func:`mgc.solvers._worker.write_message`). The
+Messages are length-prefixed pickles (:func:`mgc.solvers._messages.write_message`). The
 server ends when its standard input closes (the parent ended), killing its child first;
 a child ends with the server (Linux ``PR_SET_PDEATHSIG``); Ctrl-C is left to the parent,
 which stops the solve. File descriptor 1 points at /dev/null (HiGHS prints
@@ -30,7 +30,7 @@ import signal
 import sys
 import time
 
-from mgc.solvers._worker import _HEADER, write_message
+from mgc.solvers._messages import HEADER as _HEADER, write_message
 
 def _die_with_parent() -> None:  # pragma: no cover - runs in the server and its children
     """End this process when its parent does (Linux), and at once if it already has."""

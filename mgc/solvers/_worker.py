@@ -2,41 +2,20 @@
 
 It imports cvxpy once, says ``("ready", pid)``, then answers requests on its standard
 input until it closes (it ignores Ctrl-C, which its parent answers by killing it, and dies
-with its parent): each
-request is a length-prefixed pickle ``(module, function, args, kwargs)``, each answer a
-length-prefixed pickle ``("ok", value)`` or ``("error", exception)``. File descriptor 1 is
-pointed at /dev/null (HiGHS prints a banner there); the answers go to a copy of it.
+with its parent): each request is a message ``(module, function, args, kwargs)``, each
+answer a message ``("ok", value)`` or ``("error", exception)``, in the protocol of
+:mod:`mgc.solvers._messages`. File descriptor 1 is pointed at /dev/null (HiGHS prints a
+banner there); the answers go to a copy of it.
 """
 
 from __future__ import annotations
 
 import importlib
 import os
-import pickle
-import struct
 import sys
 
 from mgc._process import die_with_parent
-
-_HEADER = struct.Struct("<Q")
-
-
-def read_message(stream) -> object | None:
-    """One length-prefixed pickle from ``stream`` (None at end of file)."""
-    head = stream.read(_HEADER.size)
-    if len(head) < _HEADER.size:
-        return None
-    (size,) = _HEADER.unpack(head)
-    body = stream.read(size)
-    if len(body) < size:
-        return None
-    return pickle.loads(body)
-
-
-def write_message(stream, message: object) -> None:
-    body = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
-    stream.write(_HEADER.pack(len(body)) + body)
-    stream.flush()
+from mgc.solvers._messages import read_message, write_message
 
 
 def main() -> int:  # pragma: no cover - runs in the worker process

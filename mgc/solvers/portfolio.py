@@ -59,7 +59,7 @@ from mgc.instance import Instance
 from mgc.objective import evaluate, value_upper
 from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
 from mgc.solvers._deadline import _Worker
-from mgc.solvers._worker import read_message, write_message
+from mgc.solvers._messages import read_message, write_message
 from mgc.solvers.highs import BackendAnswer, cancelled_by
 
 __all__ = ["RACE_DELAY", "PlainRacer", "race"]
