@@ -15,6 +15,7 @@ sub-command's parser, and stays free of numpy and the solvers
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import networkx as nx
@@ -80,9 +81,11 @@ def targets(module: str, node: ast.Import | ast.ImportFrom) -> list[str]:
     return subs if len(subs) == len(node.names) else [name, *subs]
 
 
+@functools.cache
 def imports(module: str) -> list[tuple[ast.Import | ast.ImportFrom, bool]]:
     """Every import statement of ``module`` and whether it runs at import time (module top,
-    or in a top-level ``if`` / ``try``; ``if TYPE_CHECKING:`` blocks are left out)."""
+    or in a top-level ``if`` / ``try``; ``if TYPE_CHECKING:`` blocks are left out). Parsed
+    once a test process: three tests walk every module's imports."""
     tree = ast.parse(MODULES[module].read_text())
     top: set[int] = set()
     checking: set[int] = set()

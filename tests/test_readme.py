@@ -151,6 +151,7 @@ def test_instances_readme_counts_its_groups():
     assert count and words[count.group(1)] == len([f for f in folders if f != "examples"])
 
 
+@pytest.mark.slow
 def test_own_data_examples_run(tmp_path):
     """The "Your own data" section: its shell commands, then its Python (in the same folder,
     reading the files the commands wrote), and the objective its comment states."""

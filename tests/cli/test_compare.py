@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import mgc
 from mgc.cli import build_parser
 from mgc.cli import compare as cli_compare
@@ -30,6 +32,7 @@ def test_a_job_has_a_time_limit_by_default():
     assert build_parser().parse_args(["compare", "x.json", "--time-limit", "none"]).time_limit is None
 
 
+@pytest.mark.slow
 def test_compare_says_where_its_store_is_and_shows_progress_without_a_terminal(tmp_path, monkeypatch):
     monkeypatch.setattr(cli_compare, "PROGRESS_SECONDS", 0.0)  # a line per job, then the end
     files = _files(tmp_path)

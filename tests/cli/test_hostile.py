@@ -11,7 +11,6 @@ from __future__ import annotations
 import gzip
 import json
 import os
-import signal
 import socket
 import sqlite3
 import stat
@@ -141,23 +140,6 @@ PATHS = ["fifo", "socket", "loop", "dangling", "dir", "file-as-dir", "long-name"
          "/dev/urandom", "/dev/zero", "/dev/null", "/dev/tty", ""]
 
 
-def _run(argv: list[str], capsys) -> tuple[int, str, str]:
-    def alarm(signum, frame):
-        raise TimeoutError(f"mgc {' '.join(argv)} did not finish within 20 s")
-
-    old = signal.signal(signal.SIGALRM, alarm)
-    signal.alarm(20)
-    try:
-        code = main(argv)
-    except SystemExit as exc:  # argparse's usage errors
-        code = int(exc.code)
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def _assert_clean(code: int, err: str, *, expect_error: bool = True) -> None:
     assert code in (0, 1, 2), err
     assert "Traceback" not in err and "internal error" not in err, err
@@ -175,7 +157,7 @@ def _close_sockets():
 
 
 @pytest.mark.parametrize("name, content, _", FILES, ids=[c[0] for c in FILES])
-def test_hostile_instance_file(tmp_path, capsys, name, content, _):
+def test_hostile_instance_file(tmp_path, name, content, _, cli):
     path = tmp_path / "case.json"
     if callable(content):
         content(path)
@@ -183,14 +165,14 @@ def test_hostile_instance_file(tmp_path, capsys, name, content, _):
         path.write_bytes(content)
     else:
         path.write_text(content, encoding="utf-8")
-    code, out, err = _run(["solve", str(path)], capsys)
+    code, out, err = cli(*["solve", str(path)])
     _assert_clean(code, err, expect_error=name != "gzip-valid")
     if code:
         assert str(path) in err
 
 
 @pytest.mark.parametrize("kind", PATHS)
-def test_hostile_input_path(tmp_path, capsys, kind, monkeypatch):
+def test_hostile_input_path(tmp_path, kind, monkeypatch, cli):
     if kind == "/dev/tty" and not os.path.exists("/dev/tty"):
         pytest.skip("no /dev/tty")
     path = _special(kind, tmp_path)
@@ -202,7 +184,7 @@ def test_hostile_input_path(tmp_path, capsys, kind, monkeypatch):
         (tmp_path / "lib" / f"i{i}.json").write_text(_text(OK))
     monkeypatch.chdir(tmp_path)
     for argv in (["solve", path], ["verify", path, path], ["compare", path, "--store", "none"]):
-        code, out, err = _run(argv, capsys)
+        code, out, err = cli(*argv)
         _assert_clean(code, err)
         if kind == "":
             assert code == 2 and "empty" in err, err
@@ -224,7 +206,7 @@ OUTPUTS = ["", "fifo", "/dev/null", "dir", "dir/", "loop", "missing-folder/x.jso
 
 @pytest.mark.parametrize("command", list(OUTPUT_COMMANDS))
 @pytest.mark.parametrize("kind", OUTPUTS)
-def test_hostile_output_path(tmp_path, capsys, command, kind):
+def test_hostile_output_path(tmp_path, command, kind, cli):
     inst = tmp_path / "inst.json"
     inst.write_text(_text(OK))
     if kind == "dir/":
@@ -235,7 +217,7 @@ def test_hostile_output_path(tmp_path, capsys, command, kind):
     else:
         out = _special(kind, tmp_path)
     before = os.lstat(out) if out and os.path.lexists(out) else None
-    code, _, err = _run(OUTPUT_COMMANDS[command](str(inst), out), capsys)
+    code, _, err = cli(*OUTPUT_COMMANDS[command](str(inst), out))
     _assert_clean(code, err)
     if before is not None:  # the special file is left alone (and /dev/null stays a device)
         after = os.lstat(out)
@@ -295,7 +277,7 @@ def _write(tmp: Path, name: str, text: str) -> str:
 
 
 @pytest.mark.parametrize("name, make", ARGUMENTS, ids=[a[0] for a in ARGUMENTS])
-def test_hostile_arguments(tmp_path, capsys, name, make):
+def test_hostile_arguments(tmp_path, name, make, cli):
     inst = tmp_path / "inst.json"
     inst.write_text(_text(OK))
     sub = tmp_path / "work"
@@ -303,7 +285,7 @@ def test_hostile_arguments(tmp_path, capsys, name, make):
     argv = [a.replace("{inst}", str(inst)) for a in make(sub)]
     foreign = [a for a in argv if a.endswith("app.db")]
     before = Path(foreign[0]).read_bytes() if foreign else None
-    code, _, err = _run(argv, capsys)
+    code, _, err = cli(*argv)
     _assert_clean(code, err)
     if before is not None:  # another application's database is not touched (no table, no WAL)
         assert Path(foreign[0]).read_bytes() == before
@@ -401,14 +383,14 @@ def test_hostile_matrix_files_are_refused_within_the_memory_limit(tmp_path, kind
 
 @pytest.mark.parametrize("value", ["100000000000000000000000000000", "-5", "0", "lots", "1e400",
                                    "nan", "1e9"])
-def test_hostile_memory_budget_setting(tmp_path, capsys, monkeypatch, value):
+def test_hostile_memory_budget_setting(tmp_path, monkeypatch, value, cli):
     """Issue 20: MGC_MAX_BYTES=10^29 crashed every command (exit 3)."""
     inst = tmp_path / "i.json"
     inst.write_text(_text(OK))
     monkeypatch.setenv("MGC_MAX_BYTES", value)
     for argv in (["solve", str(inst)], ["compare", str(inst), "-m", "greedy", "-j", "0",
                                         "--store", "none", "--no-progress"]):
-        code, _, err = _run(argv, capsys)
+        code, _, err = cli(*argv)
         _assert_clean(code, err, expect_error=value != "1e9")
         if value != "1e9":
             assert "MGC_MAX_BYTES" in err
@@ -431,19 +413,19 @@ def _result_file(tmp: Path, capsys, method: str = "greedy", **edit) -> tuple[str
     {"assignment": [1e300, 0]}, {"assignment": [0.5, 0]}, {"gap": 0.0}, {"gap": "0"},
     {"gap": None}, {"gap": -1.0}, {"upper_bound": 1e308, "gap": 0.0},
 ])
-def test_hostile_result_edits_fail_verification(tmp_path, capsys, edit):
+def test_hostile_result_edits_fail_verification(tmp_path, capsys, edit, cli):
     """Issue 20: an assignment index of 10^30 crashed verify; a greedy result whose gap was
     edited to 0 verified."""
     result, inst = _result_file(tmp_path, capsys, **edit)
-    code, out, err = _run(["verify", result, inst], capsys)
+    code, out, err = cli(*["verify", result, inst])
     _assert_clean(code, err, expect_error=False)
     assert code in (1, 2) and not out.rstrip().splitlines()[-1:][0:1] == ["verified"] \
         and "\nverified:" not in out, out
 
 
-def test_an_unedited_result_still_verifies(tmp_path, capsys):
+def test_an_unedited_result_still_verifies(tmp_path, capsys, cli):
     result, inst = _result_file(tmp_path, capsys)
-    code, out, err = _run(["verify", result, inst], capsys)
+    code, out, err = cli(*["verify", result, inst])
     assert code == 0 and out.rstrip().splitlines()[-1].startswith("verified: "), out + err
 
 
@@ -451,7 +433,7 @@ SCALES = [5e-324, 1e-320, 1e-310, 1e-300, 2.5e-293, 1e-200, 1.0, 1e200, 1e290]
 
 
 @pytest.mark.parametrize("scale", SCALES)
-def test_every_method_and_verify_across_the_double_range(tmp_path, capsys, scale):
+def test_every_method_and_verify_across_the_double_range(tmp_path, scale, cli):
     """Issue 20: an instance whose total weight is below about 1e-293 (one quality 1e-310)
     crashed every solver with OverflowError (exit 3). Every method solves it, with the same
     statuses as at scale 1, and its result verifies."""
@@ -465,9 +447,9 @@ def test_every_method_and_verify_across_the_double_range(tmp_path, capsys, scale
     mgc.save(mgc.Instance.from_dense(q), path)
     for method in methods():
         out = tmp_path / f"{method}.json"
-        code, _, err = _run(["solve", str(path), "-m", method, "-o", str(out)], capsys)
+        code, _, err = cli(*["solve", str(path), "-m", method, "-o", str(out)])
         assert code == 0 and not err, f"{method} at {scale}: {err}"
-        code, text, err = _run(["verify", str(out), str(path), "--no-resolve"], capsys)
+        code, text, err = cli(*["verify", str(out), str(path), "--no-resolve"])
         assert code == 0, f"{method} at {scale}: {text}{err}"
         status = json.loads(out.read_text())["status"]
         assert status in ("optimal", "approximate", "relaxation"), (method, scale, status)
@@ -475,25 +457,24 @@ def test_every_method_and_verify_across_the_double_range(tmp_path, capsys, scale
 
 @pytest.mark.parametrize("rows", ["x,y\n0,0\n1e300,0\n", "x,y,z\n0,0,1e300\n", "x,y\n1e308,-1e308\n",
                                   "x,y\n0,0\n2e150,0\n"])
-def test_hostile_positions_are_one_line(tmp_path, capsys, rows):
+def test_hostile_positions_are_one_line(tmp_path, rows, cli):
     """Issue 20: positions of 1e300 crashed import's KD-tree (exit 3)."""
     (tmp_path / "r.csv").write_text(rows)
     (tmp_path / "t.csv").write_text("x,y\n1,1\n0,1\n")
-    code, _, err = _run(["import", "positions", "--robot-positions", str(tmp_path / "r.csv"), "--target-positions",
-                         str(tmp_path / "t.csv"), "--trajectories", "3", "-o", str(tmp_path / "o.json")], capsys)
+    code, _, err = cli(*["import", "positions", "--robot-positions", str(tmp_path / "r.csv"), "--target-positions",
+                         str(tmp_path / "t.csv"), "--trajectories", "3", "-o", str(tmp_path / "o.json")])
     _assert_clean(code, err)
     assert "coordinate" in err and "r.csv: line" in err
 
 
-def test_an_overflow_warning_is_one_line(tmp_path, capsys):
+def test_an_overflow_warning_is_one_line(tmp_path, cli):
     """Issue 20: multi-line RuntimeWarnings (z = 1e300)."""
     import warnings
 
     with warnings.catch_warnings():
         warnings.simplefilter("always")
-        code, _, err = _run(["generate", "geometric", "--robots", "2", "--trajectories", "3", "--targets", "4",
-                             "--altitude", "1e300", "--seed", "1", "-o", str(tmp_path / "g.json")],
-                            capsys)
+        code, _, err = cli(*["generate", "geometric", "--robots", "2", "--trajectories", "3", "--targets", "4",
+                             "--altitude", "1e300", "--seed", "1", "-o", str(tmp_path / "g.json")])
     assert code == 0 and len(err.strip().splitlines()) <= 1, err
     assert all("warning:" in line and "RuntimeWarning" in line for line in err.strip().splitlines())
 
@@ -525,7 +506,7 @@ LIMITS = [
 
 
 @pytest.mark.parametrize("name, make, word", LIMITS, ids=[c[0] for c in LIMITS])
-def test_hostile_sizes_are_refused_before_work(tmp_path, capsys, name, make, word):
+def test_hostile_sizes_are_refused_before_work(tmp_path, capsys, name, make, word, cli):
     """Issue 20: sizes and costs checked before any work, one line naming the parameter."""
     inst = tmp_path / "inst.json"
     inst.write_text(_text(OK))
@@ -535,13 +516,13 @@ def test_hostile_sizes_are_refused_before_work(tmp_path, capsys, name, make, wor
     assert main(["solve", str(inst), "-o", str(result)]) == 0
     capsys.readouterr()
     argv = [a.replace("{inst}", str(inst)).replace("{result}", str(result)) for a in make(tmp_path)]
-    code, _, err = _run(argv, capsys)
+    code, _, err = cli(*argv)
     _assert_clean(code, err)
     assert code == 2 and word in err, err
     assert not (tmp_path / "p.png").exists() and not (tmp_path / "g.json").exists()
 
 
-def test_compare_does_not_walk_into_environments_or_hidden_folders(tmp_path, capsys):
+def test_compare_does_not_walk_into_environments_or_hidden_folders(tmp_path, cli):
     """Issue 20: folders were expanded into everything (.venv/, .git/, site-packages)."""
     (tmp_path / "mine.json").write_text(_text(OK))
     for folder in (".venv/lib/python3.11/site-packages/pkg", ".git/objects", "node_modules/x",
@@ -549,27 +530,26 @@ def test_compare_does_not_walk_into_environments_or_hidden_folders(tmp_path, cap
         (tmp_path / folder).mkdir(parents=True, exist_ok=True)
         (tmp_path / folder / "data.json").write_text("[1, 2]")
     (tmp_path / "other-venv" / "pyvenv.cfg").write_text("home = /usr\n")
-    code, out, err = _run(["compare", str(tmp_path), "-m", "greedy", "-j", "0", "--store", "none",
-                           "--json", "--no-progress"], capsys)
+    code, out, err = cli(*["compare", str(tmp_path), "-m", "greedy", "-j", "0", "--store", "none",
+                           "--json", "--no-progress"])
     assert code == 0, err
     assert [r["file"] for r in json.loads(out)["rows"]] == [str(tmp_path / "mine.json")]
 
 
-def test_a_contradicted_solutions_file_is_one_line_naming_the_entry(tmp_path, capsys):
+def test_a_contradicted_solutions_file_is_one_line_naming_the_entry(tmp_path, cli):
     inst = tmp_path / "i.json"
     inst.write_text(_text(OK))
     h = mgc.load(inst).content_hash
     sols = tmp_path / "solutions.json"
     sols.write_text(json.dumps({"instances": [{"content_hash": h, "optimum": {"value": 100,
                                                                               "tag": "opt"}}]}))
-    code, _, err = _run(["compare", str(inst), "-m", "greedy,ilp", "-j", "0", "--store",
-                         str(tmp_path / "s.sqlite"), "--solutions", str(sols), "--no-progress"],
-                        capsys)
+    code, _, err = cli(*["compare", str(inst), "-m", "greedy,ilp", "-j", "0", "--store",
+                         str(tmp_path / "s.sqlite"), "--solutions", str(sols), "--no-progress"])
     _assert_clean(code, err)
     assert code == 2 and "solutions.json: instances[0]" in err and "claims the optimum 100" in err
 
 
-def test_csv_cells_that_a_spreadsheet_would_run_are_escaped(tmp_path, capsys):
+def test_csv_cells_that_a_spreadsheet_would_run_are_escaped(tmp_path, cli):
     """Issue 20: names starting with = + - @ were written raw into CSV output."""
     import csv
     import io
@@ -579,8 +559,8 @@ def test_csv_cells_that_a_spreadsheet_would_run_are_escaped(tmp_path, capsys):
     inst = tmp_path / "@evil.json"
     inst.write_text(json.dumps(doc))
     table = tmp_path / "t.csv"
-    code, out, err = _run(["compare", str(inst), "-m", "greedy", "-j", "0", "--store", "none",
-                           "--csv", "--table", str(table), "--no-progress"], capsys)
+    code, out, err = cli(*["compare", str(inst), "-m", "greedy", "-j", "0", "--store", "none",
+                           "--csv", "--table", str(table), "--no-progress"])
     assert code == 0, err
     for text in (out, table.read_text()):
         rows = list(csv.DictReader(io.StringIO(text)))

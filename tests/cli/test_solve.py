@@ -61,9 +61,9 @@ def test_solve_text_explains_its_gap_and_labels_the_assignment(capsys):
     assert "%" in gap and "upper bound - objective" in gap and "method's own" in gap
 
 
-def test_methods_lists_core():
-    p = run("methods", "--json")
-    names = {m["name"] for m in json.loads(p.stdout)}
+def test_methods_lists_core(cli):
+    code, out, _ = cli("methods", "--json")
+    names = {m["name"] for m in json.loads(out)}
     assert {"greedy", "ilp", "lp", "brute-force"} <= names
 
 
@@ -75,11 +75,11 @@ def test_methods_lists_core():
     (["solve"], "required"),
     (["solve", str(EXAMPLE), "--option", "bogus"], "KEY=VALUE"),
 ])
-def test_errors_are_one_line_exit_2(args, needle):
-    p = run(*args)
-    assert p.returncode == 2
-    assert needle in p.stderr
-    assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+def test_errors_are_one_line_exit_2(args, needle, cli):
+    code, _, err = cli(*args)
+    assert code == 2
+    assert needle in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
 
 
 def test_bad_file_is_one_line(tmp_path):
@@ -92,9 +92,9 @@ def test_bad_file_is_one_line(tmp_path):
     assert p.stdout == ""
 
 
-def test_help_lists_commands():
-    p = run("--help")
-    assert p.returncode == 0 and "solve" in p.stdout
+def test_help_lists_commands(cli):
+    code, out, _ = cli("--help")
+    assert code == 0 and "solve" in out
 
 
 def test_import_is_light():
@@ -110,6 +110,7 @@ def _geometric(tmp_path) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_solve_with_a_network(tmp_path):
     from mgc.importing.networks import robot_positions
     from mgc.network import Network, load_network, save_network
@@ -147,15 +148,15 @@ def test_solve_with_a_network(tmp_path):
     (["-m", "cbba", "--graph", "BAD", "--comm-range", "2"], "not both"),
     (["-m", "cbba", "--rounds", "2", "--option", "graph=null"], "not as an option"),
 ])
-def test_network_errors_are_one_line_exit_2(tmp_path, extra, needle):
+def test_network_errors_are_one_line_exit_2(tmp_path, extra, needle, cli, monkeypatch):
     inst_path = _geometric(tmp_path)
     bad = tmp_path / "BAD"
     bad.write_text('{"format": "mgc-network", "version": 1, "robots": 6, "edges": [[0, 0]]}')
-    p = subprocess.run([sys.executable, "-m", "mgc", "solve", str(inst_path), *extra],
-                       capture_output=True, text=True, timeout=120, cwd=tmp_path)
-    assert p.returncode == 2, p.stderr
-    assert needle in p.stderr
-    assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    monkeypatch.chdir(tmp_path)
+    code, _, err = cli("solve", str(inst_path), *extra)
+    assert code == 2, err
+    assert needle in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
 
 
 def test_bad_network_file_names_the_file(tmp_path):

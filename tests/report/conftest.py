@@ -7,6 +7,7 @@ import contextlib
 import fcntl
 import os
 import pickle
+from pathlib import Path
 
 import pytest
 
@@ -114,3 +115,17 @@ def section_of(tiny_report, key):
     """``(folder, section)``: the tiny report's section ``key``."""
     out, res = tiny_report
     return out, next(s for s in res["report"].sections if s.key == key)
+
+
+#: The session fixtures that compute the tiny studies (one batch and one report a run, ~25 s
+#: of CPU between them): a test that asks for one is a report test, left out of the fast lane.
+_REPORT_FIXTURES = frozenset({"tiny_batch", "tiny_data", "tiny_report"})
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark ``slow`` every test of this folder that needs the tiny report or its batch (the
+    fast lane ``pytest -m "not slow"`` is for everyday work; CI runs every test)."""
+    here = Path(__file__).parent
+    for item in items:
+        if here in item.path.parents and _REPORT_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.slow)

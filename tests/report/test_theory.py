@@ -108,6 +108,7 @@ def test_the_convergence_legend_covers_no_line(data, tmp_path, monkeypatch):
     assert fig.axes[0].get_legend() is not None and _figures.covered_points(fig) == []
 
 
+@pytest.mark.slow
 def test_the_construction_caption_is_one_formula_per_quantity(tmp_path, monkeypatch):
     """Issue 25: the k = 5 caption read "d23 - reaches = 14.3 m": a formula split around a
     word. No math segment may end or begin with an operator, and the arrow's travel is

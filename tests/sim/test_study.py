@@ -29,6 +29,7 @@ def tiny_study():
     return f4, f5, pl, alt, rob
 
 
+@pytest.mark.slow
 def test_study_tables(tiny_study):
     f4, f5, pl, alt, rob = tiny_study
     assert len(f4["points"]) == 4 and all(p["tracked"]["n"] == 3 for p in f4["points"])

@@ -264,6 +264,7 @@ def test_force_lifts_the_work_and_count_limits_not_memory():
         sw.Sweep.from_dict({"grid": {"targets": [10 ** 9]}}, force=True)
 
 
+@pytest.mark.slow
 def test_issue_20_an_edited_stored_trial_is_recomputed_and_counted(tmp_path, capsys):
     """An edited sweep row printed 1,000,000 targets tracked (of 2)."""
     from mgc.cli import main

@@ -52,6 +52,7 @@ def test_an_interruption_kills_the_worker_at_once():
     assert mgc.solve(inst, method="lp-cvxpy").bound == pytest.approx(5.0)
 
 
+@pytest.mark.slow
 def test_a_worker_that_ended_by_itself_is_replaced_without_leaking_its_pipes(resource_warnings):
     """Issue 21: a ResourceWarning about an unclosed pipe surfaced in an unrelated test
     under -n 2; a worker found dead was dropped without being reaped or its pipes closed."""

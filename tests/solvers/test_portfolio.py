@@ -140,6 +140,7 @@ def test_raced_ilp_matches_brute_force_on_small_instances(seed):
     assert abs(r.objective - bf.objective) <= 1e-9 * max(1.0, bf.objective)
 
 
+@pytest.mark.slow
 def test_a_racer_server_that_ended_is_replaced_without_leaking_its_pipes(resource_warnings):
     """Issue 21: no unclosed pipe or unreaped process is left when the server dies."""
     old = portfolio._server().process

@@ -54,6 +54,7 @@ def test_paper_speed_moves_t4_at_v(capsys):
     assert matched["target_speed"] == 0.5 and paper["target_speed"] == 1.0
 
 
+@pytest.mark.slow
 def test_plot_pdf_is_a_real_pdf_and_reports_trackers_and_control(tmp_path, capsys):
     path = tmp_path / "th1.pdf"
     assert main(["theorem1", "--alpha", "0.5", "--beta", "1", "--plot", str(path), "--json",
@@ -67,6 +68,7 @@ def test_plot_pdf_is_a_real_pdf_and_reports_trackers_and_control(tmp_path, capsy
     assert out["control"][-1]["keeps"] is True
 
 
+@pytest.mark.slow
 def test_dpi_sets_the_raster_resolution(tmp_path, capsys):
     small, large = tmp_path / "a.png", tmp_path / "b.png"
     for path, dpi in ((small, "50"), (large, "150")):
@@ -77,6 +79,7 @@ def test_dpi_sets_the_raster_resolution(tmp_path, capsys):
     assert large.stat().st_size > 2 * small.stat().st_size
 
 
+@pytest.mark.slow
 def test_simulate_prints_trackers_and_the_control(capsys):
     assert main(["theorem1", "--alpha", "0.5", "--beta", "1", "--simulate", "--steps", "20",
                  "--control", "auto", "--dp-steps", "32"]) == 0

@@ -80,6 +80,7 @@ def test_myopic_refuses_too_many_joint_moves():
         LW.simulate(construct(0.5, 1.0, k=6), LW.MyopicTracker(5))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ext,magic", [(".png", b"\x89PNG"), (".pdf", b"%PDF"),
                                        (".svg", b"<?xml")])
 def test_plot_writes_the_format_its_extension_names(tmp_path, traces, ext, magic):

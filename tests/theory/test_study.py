@@ -83,6 +83,7 @@ def test_doctests_of_study_and_theorem1():
         assert failures == 0 and tried > 0
 
 
+@pytest.mark.slow
 def test_the_tasks_are_json_and_carry_the_figures_traces():
     params = S.tracker_jobs_params({"alphas": (0.5,), "betas": (1.0,), "steps": 20,
                                     "dp_max_steps": 32, "control_factors": (4,)})
@@ -103,6 +104,7 @@ def test_the_tasks_are_json_and_carry_the_figures_traces():
     assert S.tracker_jobs_params("quick") == S.tracker_jobs_params(S.QUICK)
 
 
+@pytest.mark.slow
 def test_run_trackers_on_one_instance(monkeypatch):
     """What mgc theorem1 --simulate prints: the trackers, the offline optimum, a control."""
     inst = construct(0.5, 1.0)
