@@ -52,3 +52,25 @@ def _restore_signal_handlers():
     for sig, handler in before.items():
         if signal.getsignal(sig) is not handler and handler is not None:
             signal.signal(sig, handler)
+
+
+#: The longest single tests (seconds on a quiet 2-core machine, issue 19's measurements):
+#: started first, so that no worker is left running one of them after the other has finished.
+LONGEST = ("tests/test_readme.py::test_main_job_runs_from_the_clone",  # ~64 s, 2 processes
+           "tests/test_docs_site.py::test_sphinx_builds_the_site")      # ~54 s
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_collection_modifyitems(config, items):
+    """Longest first: the :data:`LONGEST` tests, then every other ``slow`` test, then the rest,
+    each group in its collected order (a stable sort). pytest-xdist's ``worksteal`` hands
+    each worker a contiguous share and lets an idle worker take half of another's queue, so a
+    run whose long tests come first ends on short ones (the run's wall time is then close to
+    its CPU time over the workers, not a long test's tail)."""
+
+    def rank(item) -> int:
+        if item.nodeid.startswith(LONGEST):
+            return 0
+        return 1 if item.get_closest_marker("slow") else 2
+
+    items.sort(key=rank)
