@@ -28,6 +28,15 @@ def test_sphinx_builds_the_site(tmp_path):
     api = out / "_generated" / "api"
     for module in ("mgc.instance", "mgc.solvers.greedy", "mgc.sim.simulation", "mgc.cli.vocabulary"):
         assert (api / f"{module}.html").is_file(), module
+    # One "Parameters" list an object (numpydoc's; annotations are in the signature, not in
+    # a second list under it): each object's part of a page runs to the next signature.
+    doubled = [(page.name, part[:120]) for page in api.glob("*.html")
+               for part in page.read_text().split('<dt class="sig')[1:]
+               if part.count(">Parameters<") > 1]
+    assert doubled == []
+    greedy = (api / "mgc.solvers.greedy.html").read_text()
+    sig = greedy[greedy.index('id="mgc.solvers.greedy.greedy"'):]
+    assert "mgc.instance.Instance" in sig[:sig.index("</dt>")]  # the signature's annotation
     cli = (out / "_generated" / "cli.html").read_text()
     assert "output-dir" in cli and "mgc generate geometric" in cli and "vocabulary" in cli
     gallery = (out / "_generated" / "gallery.html").read_text()
