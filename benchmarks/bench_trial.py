@@ -7,10 +7,13 @@ processes with a resumable store (``benchmarks/results/.mgc/trial.sqlite``, igno
 Writes ``benchmarks/results/trial_paper.{md,json}`` (each point's tracked, its paired 95%
 intervals against greedy and ilp, planner time per round, the claims) and the figures
 ``trial_points.png`` and ``trial_search.png``; ``--scale`` runs the 100-robot preset
-(``trial_scale.*``) instead.
+(``trial_scale.*``) instead, ``--heldout`` the goal's check on held-out seeds
+(:data:`mgc.report.trial.HELDOUT`: the point chosen at the full preset and the references on
+seeds 1000-1019, ``trial_heldout.*``).
 
-Usage: ``python benchmarks/bench_trial.py [--trials N] [--workers W] [--scale]
-[--points P1,P2]`` (``--points`` keeps the named points, e.g. for a costing run).
+Usage: ``python benchmarks/bench_trial.py [--trials N] [--workers W] [--scale | --heldout]
+[--points P1,P2] [--first-seed S]`` (``--points`` keeps the named points and the references,
+e.g. for a costing run; ``--first-seed`` runs trial t on seed S + t).
 """
 
 from __future__ import annotations
@@ -25,31 +28,45 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _common import RESULTS, write  # noqa: E402
 
+from mgc.errors import InvalidArgumentError  # noqa: E402
 from mgc.plotting import check_path  # noqa: E402
 from mgc.report import trial as T  # noqa: E402
 from mgc.studies import Store, run_jobs  # noqa: E402
 
 
-def main(trials: int | None, workers: int, scale: bool) -> None:
+PRESETS = {"paper": ("full", "trial_paper", "the paper setting"),
+           "scale": (T.SCALE, "trial_scale", "100 robots"),
+           "heldout": (T.HELDOUT, "trial_heldout", "the paper setting, held-out seeds")}
+
+
+def main(trials: int | None, workers: int, which: str, keep: list[str] | None,
+         first: int | None, argv: str) -> None:
     t0 = time.perf_counter()
     load_before = os.getloadavg()
-    preset = T.STUDY.preset(T.SCALE if scale else "full",
-                            {"trials": trials} if trials else None)
+    base, name, setting = PRESETS[which]
+    over: dict = {}
+    if trials:
+        over["trials"] = trials
+    if keep:
+        over["keep"] = keep
+    if first is not None:
+        over["first_seed"] = first
+    preset = T.STUDY.preset(base, over)
     plan = T.STUDY.plan(preset)
     RESULTS.mkdir(parents=True, exist_ok=True)
     with Store(RESULTS / ".mgc" / "trial.sqlite") as store:
-        rep = run_jobs(plan.all_jobs, store=store, workers=workers, progress=True)
+        # seed by seed: a run stopped early holds the same trials at every point
+        jobs = sorted(plan.all_jobs, key=lambda j: j.labels.get("seed", -1))
+        rep = run_jobs(jobs, store=store, workers=workers, progress=True)
     data = T.STUDY.analyse(plan, {o.job.key: o for o in rep.outcomes})
     load_after = os.getloadavg()
     cl = T.STUDY.claims(data)
-    name = "trial_scale" if scale else "trial_paper"
     for stem, plot, what in (("points", T.plot_points, data),
                              ("search", T.plot_search, data["search"])):
         plot(what, check_path(RESULTS / f"{name}_{stem}.png"))
     seconds = time.perf_counter() - t0
-    head = (f"# Planning for the trial ({'100 robots' if scale else 'the paper setting'})\n\n"
-            f"`python benchmarks/bench_trial.py{' --scale' if scale else ''}"
-            f"{f' --trials {trials}' if trials else ''} --workers {workers}`: "
+    head = (f"# Planning for the trial ({setting})\n\n"
+            f"`python benchmarks/bench_trial.py {argv}`: "
             f"{len(plan.all_jobs)} trials in {seconds:.0f} s on {workers} worker processes "
             f"({sum(o.cached for o in rep.outcomes)} answered from the store), load average "
             f"{load_before[0]:.1f} before, {load_after[0]:.1f} after. Figures: "
@@ -65,6 +82,17 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--trials", type=int, default=None)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--scale", action="store_true")
+    which = ap.add_mutually_exclusive_group()
+    which.add_argument("--scale", action="store_true")
+    which.add_argument("--heldout", action="store_true")
+    ap.add_argument("--points", default=None,
+                    help="comma-separated point labels to keep, e.g. 'ilp mix grid h1'")
+    ap.add_argument("--first-seed", type=int, default=None)
     a = ap.parse_args()
-    main(a.trials, a.workers, a.scale)
+    try:
+        main(a.trials, a.workers, "scale" if a.scale else "heldout" if a.heldout else "paper",
+             [p.strip() for p in a.points.split(",")] if a.points else None, a.first_seed,
+             " ".join(sys.argv[1:]))
+    except InvalidArgumentError as e:
+        print(f"bench_trial.py: {e}", file=sys.stderr)
+        sys.exit(2)

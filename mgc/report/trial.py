@@ -6,19 +6,23 @@ Every point of the study is a planner (an :func:`mgc.solve` method), an objectiv
 (:mod:`mgc.sim.beliefs`: ``none``, the paper's, or the ``grid`` belief over lost targets)
 and a horizon (1: the round alone; 2: :mod:`mgc.sim.lookahead`, the first round flown). The
 paper's objective is run at every planner x belief x horizon, the other objectives at every
-planner x belief with horizon 1. Trial t of every point runs on seed t: the same target
-paths at every point (common random numbers), so each point's difference from ``greedy``
-and from ``ilp`` (the paper's objective, no belief, horizon 1) is a paired 95% interval
-over the trials (:func:`mgc.sim.study.paired`).
+planner x belief with horizon 1. Trial t of every point runs on seed ``first_seed + t``
+(``first_seed`` 0 unless the preset sets it): the same target paths at every point (common
+random numbers), so each point's difference from ``greedy`` and from ``ilp`` (the paper's
+objective, no belief, horizon 1) is a paired 95% interval over the trials
+(:func:`mgc.sim.study.paired`). A preset's ``keep`` (point labels, :func:`label`) runs those
+points alone; the references are always among them.
 
 Claims (all findings beyond the paper, each on its paired interval):
 
 * each point against ``ilp``: more targets tracked (held when the interval is above 0, not
   held when below, undecided when it contains 0);
 * the issue's goal: a planner tracks at least 10% more than ``ilp`` with the paper's
-  objective (the paired interval of ``tracked - 1.1 ilp`` above 0, for the point tracking
-  most -- chosen on the same trials, which favours it) while planning every round within
-  the round's 2 s (the largest planner time of any round of any trial);
+  objective (the paired interval of ``tracked - 1.1 ilp`` above 0) while planning every
+  round within the round's 2 s (the largest planner time of any round of any trial), for
+  the preset's ``goal_point`` when it names one (a point fixed before the run, e.g. chosen
+  on other seeds: :data:`HELDOUT`), else for the point tracking most -- chosen on the same
+  trials, which favours it, and the claim says so;
 
 and one check: every lookahead round planned within the round's time.
 
@@ -36,6 +40,7 @@ from typing import Any
 
 import numpy as np
 
+from mgc.errors import InvalidArgumentError
 from mgc.files import write_text_atomic
 from mgc.plotting import axis_labels, color, figure, legend
 from mgc.report.document import CHECK, FINDING, Claim, Figure, Output, Section, Table
@@ -49,7 +54,7 @@ from mgc.sim.sweep import simulator_version, trial_jobs
 from mgc.studies.jobs import Job
 from mgc.studies.store import write_table
 
-__all__ = ["QUICK", "FULL", "SCALE", "STUDY", "TrialStudy", "points", "analyse_rows", "claims",
+__all__ = ["QUICK", "FULL", "SCALE", "HELDOUT", "STUDY", "TrialStudy", "points", "analyse_rows", "claims",
            "markdown", "manoeuvre_task", "plot_points", "plot_search", "label"]
 
 #: The issue's goal: tracked at least this many times ilp's.
@@ -70,13 +75,33 @@ FULL: dict[str, Any] = {
 }
 
 #: 100 robots (the issue's second setting): the paper's world scaled to keep the density
-#: of robots and targets (50 targets per 8 robots), the references and the grid belief.
+#: of robots and targets (50 targets per 8 robots), the references, the grid belief and the
+#: coverage objective (the paper setting's best), one round ahead (a costing trial of greedy
+#: over two rounds: benchmarks/results/trial_scale.md).
 SCALE: dict[str, Any] = {
-    **FULL, "robots": 100, "targets": 625, "world": 70.7, "objectives": ["quality"],
+    **FULL, "robots": 100, "targets": 625, "world": 70.7, "objectives": ["quality", "coverage"],
     "horizons": [1],
 }
 
+#: The goal's check on held-out seeds: the point that cleared the goal best at the full
+#: preset (``ilp coverage grid h1``, chosen there among 12 points on seeds 0-19, so its
+#: margin is biased upward) and the references, run again on seeds 1000-1019, never used
+#: for that choice; the goal is judged for that point alone (``goal_point``).
+HELDOUT: dict[str, Any] = {
+    **FULL, "first_seed": 1000, "goal_point": "ilp coverage grid h1",
+    "keep": ["greedy quality none h1", "ilp quality none h1", "ilp coverage grid h1"],
+}
+
 BASE_KEYS = ("robots", "targets", "rounds", "max_target_speed")
+
+
+def first_seed(preset: Mapping[str, Any]) -> int:
+    """The seed of a preset's first trial (``first_seed``, default 0): trial t runs on
+    seed ``first_seed + t`` at every point."""
+    v = preset.get("first_seed", 0)
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+        raise InvalidArgumentError("first_seed", v, "must be an integer >= 0")
+    return int(v)
 
 
 def _base(preset: Mapping[str, Any]) -> dict[str, Any]:
@@ -91,7 +116,10 @@ def label(p: Mapping[str, Any]) -> str:
 
 def points(preset: Mapping[str, Any]) -> list[dict[str, Any]]:
     """The study's points (module docstring): the paper's objective at every planner x
-    belief x horizon, the others at horizon 1; the two references first."""
+    belief x horizon, the others at horizon 1; the two references first. With the preset's
+    ``keep`` (labels), only the references and those points; a label that is not a point of
+    the preset, or a ``goal_point`` that is not kept, raises
+    :class:`~mgc.errors.InvalidArgumentError`."""
     out = []
     for obj in preset["objectives"]:
         for h in (preset["horizons"] if obj == "quality" else [1]):
@@ -99,6 +127,23 @@ def points(preset: Mapping[str, Any]) -> list[dict[str, Any]]:
                 for pl in (preset["planners"] if h == 1 else
                            preset.get("lookahead_planners", preset["planners"])):
                     out.append({"planner": pl, "objective": obj, "belief": b, "horizon": h})
+    names = [label(p) for p in out]
+    keep = preset.get("keep")
+    if keep is not None:
+        if isinstance(keep, str) or not all(isinstance(k, str) for k in keep):
+            raise InvalidArgumentError("keep", keep, "must be a list of point labels")
+        bad = [k for k in keep if k not in names]
+        if bad:
+            raise InvalidArgumentError("keep", bad[0], "is not a point of the preset "
+                                       f"(its points: {', '.join(names)})")
+        refs = {_reference(preset, "greedy"), _reference(preset, "ilp")}
+        out = [p for p in out if label(p) in refs or label(p) in keep]
+        names = [label(p) for p in out]
+    goal = preset.get("goal_point")
+    if goal is not None and (goal not in names or goal in (_reference(preset, "greedy"),
+                                                           _reference(preset, "ilp"))):
+        raise InvalidArgumentError("goal_point", goal, "must be a point of the preset other "
+                                   "than the references")
     return out
 
 
@@ -171,10 +216,18 @@ def claims(data: Mapping[str, Any]) -> list[Claim]:
                          f"{_ci(d)} over {d['n']} trials", FINDING,
                          why=why if held is None else ""))
     others = [p for p in pts if p["point"] not in refs]
+    goal = data["params"].get("goal_point")
     if others:
-        # The goal: the point with the most targets tracked, chosen on these trials (the
-        # choice favours it; every point's interval is in the table).
-        best = max(others, key=lambda p: p["tracked"]["mean"])
+        # The goal: the point fixed before the run (goal_point), else the point with the
+        # most targets tracked, chosen on these trials (the choice favours it; every
+        # point's interval is in the table).
+        if goal is not None:
+            best = next(p for p in others if p["point"] == goal)
+            how = f"the point fixed before these seeds: {goal}"
+        else:
+            best = max(others, key=lambda p: p["tracked"]["mean"])
+            how = (f"the point tracking most: {best['point']}, chosen on these same seeds, "
+                   "which favours it")
         d = best["minus_goal"]
         s = significant(d)
         held = _decided(d, False if s < 0 or not best["within_round"]
@@ -185,8 +238,8 @@ def claims(data: Mapping[str, Any]) -> list[Claim]:
         out.append(Claim(
             f"a planner tracks at least {100 * (GOAL - 1):.0f}% more targets than ilp with the "
             "paper's objective, planning every round within the round's "
-            f"{data['round_seconds']:g} s (issue 24's goal; the point tracking most: "
-            f"{best['point']})",
+            f"{data['round_seconds']:g} s (issue 24's goal; {how}; seeds "
+            f"{_seeds(data)})",
             held, f"{best['point']} tracks {_ci(best['tracked'])} against ilp's "
             f"{_ci(ilp_mean['tracked'])}; tracked - {GOAL:g} x ilp, paired: {_ci(d)}; "
             f"largest planner time of a round {best['planner_ms_max']:.0f} ms; points whose "
@@ -202,6 +255,11 @@ def claims(data: Mapping[str, Any]) -> list[Claim]:
     return out
 
 
+def _seeds(data: Mapping[str, Any]) -> str:
+    s0 = first_seed(data["params"])
+    return f"{s0}-{s0 + data['trials'] - 1}"
+
+
 def _decided(d: Mapping[str, float], held: bool | None) -> bool | None:
     """No verdict from fewer than 2 paired trials (their interval is a point)."""
     return held if d["n"] >= 2 else None
@@ -210,10 +268,11 @@ def _decided(d: Mapping[str, float], held: bool | None) -> bool | None:
 def markdown(data: Mapping[str, Any], cl: Sequence[Claim]) -> str:
     """The section's table of points and its claims, as Markdown."""
     p = data["params"]
+    s0 = first_seed(p)
     lines = [f"{data['trials']} trials a point: {p['robots']} robots, {p['targets']} targets "
              f"up to {p['max_target_speed']:g} m/s, {p['rounds']} rounds of 2 s; trial t of "
-             "every point on seed t (common random numbers), differences paired, 95% "
-             "intervals.", "",
+             f"every point on seed {f'{s0} + t' if s0 else 't'} (seeds {_seeds(data)}, "
+             "common random numbers), differences paired, 95% intervals.", "",
              "| point | tracked | minus greedy | minus ilp | re-acquired | views per target | "
              "planner ms/round (mean, max) |", "|---|---|---|---|---|---|---|"]
     for q in data["points"]:
@@ -352,11 +411,12 @@ class TrialStudy(Study):
     def plan(self, preset: Mapping[str, Any]) -> StudyPlan:
         p = dict(preset)
         pts = points(p)
+        s0 = first_seed(p)
         jobs = {}
         for q in pts:
-            jobs[label(q)] = trial_jobs([({**q, "point": label(q), "seed": t},
-                                          SimulationConfig.from_dict(_params(p, q, t)))
-                                         for t in range(p["trials"])])
+            jobs[label(q)] = trial_jobs([({**q, "point": label(q), "seed": s},
+                                          SimulationConfig.from_dict(_params(p, q, s)))
+                                         for s in range(s0, s0 + p["trials"])])
         search = Job("mgc.report.trial:manoeuvre_task",
                      {**_base(p), "planner": "greedy",
                       "seed": p["figure_seed"]}, version=simulator_version(),

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from mgc.report import trial as T
+from mgc.errors import InvalidArgumentError
 from mgc.report.document import CHECK, FINDING, Output
 from mgc.sim.config import SimulationConfig
 from mgc.studies import Store, run_jobs
@@ -117,3 +118,62 @@ def test_the_quick_preset_end_to_end(tmp_path):
     w, h = search["world"]
     assert len(search["weights"]) == search["cells"][0] * search["cells"][1]
     assert sum(search["weights"]) >= 0 and np.asarray(search["robots"]).shape[1] == 2
+
+
+def test_first_seed_shifts_every_point_to_the_same_fresh_seeds():
+    base = T.STUDY.plan(T.STUDY.preset("quick"))
+    moved = T.STUDY.plan(T.STUDY.preset("quick", {"first_seed": 1000}))
+    for name, jobs in moved.context["jobs"].items():
+        assert [j.labels["seed"] for j in jobs] == [1000, 1001]  # common random numbers
+        assert [j.input["seed"] for j in jobs] == [1000, 1001]
+        old = base.context["jobs"][name]
+        # the same configurations but for the seed: no stored trial is shared
+        assert [{**j.input, "seed": 0} for j in jobs] == [{**j.input, "seed": 0} for j in old]
+        assert not {j.key for j in jobs} & {j.key for j in old}
+    again = T.STUDY.plan(T.STUDY.preset("quick", {"first_seed": 1000}))
+    assert [j.key for j in again.all_jobs] == [j.key for j in moved.all_jobs]  # deterministic
+    assert T.first_seed(T.QUICK) == 0 and T.first_seed(T.HELDOUT) == 1000
+
+
+@pytest.mark.parametrize("bad", [-1, 1.5, "3", True, None])
+def test_a_bad_first_seed_is_a_clear_error(bad):
+    with pytest.raises(InvalidArgumentError, match="first_seed"):
+        T.STUDY.plan(T.STUDY.preset("quick", {"first_seed": bad}))
+
+
+def test_keep_runs_the_named_points_and_the_references():
+    pts = T.points({**T.FULL, "keep": ["ilp coverage grid h1"]})
+    assert [T.label(p) for p in pts] == ["greedy quality none h1", "ilp quality none h1",
+                                         "ilp coverage grid h1"]
+    held = T.points(T.HELDOUT)
+    assert [T.label(p) for p in held] == T.HELDOUT["keep"]
+    plan = T.STUDY.plan(T.HELDOUT)
+    seeds = {j.input["seed"] for js in plan.context["jobs"].values() for j in js}
+    assert seeds == set(range(1000, 1020))  # disjoint from the full preset's seeds 0-19
+    assert not seeds & set(range(T.FULL["trials"]))
+
+
+@pytest.mark.parametrize("over, field", [
+    ({"keep": ["ilp coverage grid h3"]}, "keep"),
+    ({"keep": "ilp coverage grid h1"}, "keep"),
+    ({"goal_point": "ilp mix grid h1"}, "goal_point"),  # not kept
+    ({"goal_point": "ilp quality none h1"}, "goal_point"),  # a reference
+])
+def test_bad_points_are_a_clear_error(over, field):
+    with pytest.raises(InvalidArgumentError, match=field):
+        T.points({**T.HELDOUT, **over})
+
+
+def test_a_goal_point_fixed_beforehand_is_judged_whatever_tracks_most():
+    data = _data(better=4.0, worse=1.0)
+    data["params"] = {**data["params"], "goal_point": "greedy mix none h1",
+                      "first_seed": 1000}
+    goal = next(c for c in T.claims(data) if "at least 10%" in c.text)
+    # the fixed point tracks 1 less than ilp: the goal fails, though another point clears it
+    assert goal.held is False and "fixed before these seeds: greedy mix none h1" in goal.text
+    assert "seeds 1000-1009" in goal.text and "clears the goal: ilp quality grid h1" in (
+        goal.evidence)
+    best = next(c for c in T.claims(_data(better=4.0, worse=1.0)) if "at least 10%" in c.text)
+    assert "chosen on these same seeds, which favours it" in best.text
+    assert "seeds 0-9" in best.text
+    assert "seed 1000 + t (seeds 1000-1009" in T.markdown(data, T.claims(data))
