@@ -12,14 +12,17 @@ intervals against greedy and ilp, planner time per round, the claims) and the fi
 seeds 1000-1019, ``trial_heldout.*``).
 
 Usage: ``python benchmarks/bench_trial.py [--trials N] [--workers W] [--scale | --heldout]
-[--points P1,P2] [--first-seed S]`` (``--points`` keeps the named points and the references,
-e.g. for a costing run; ``--first-seed`` runs trial t on seed S + t).
+[--points P1,P2] [--first-seed S] [--time-limit T] [--out NAME]`` (``--points`` keeps the
+named points and the references, e.g. for a costing run; ``--first-seed`` runs trial t on
+seed S + t; ``--time-limit`` limits every planner but greedy over one round, ilp included,
+to T s a round; ``--out`` writes ``benchmarks/results/NAME.*`` instead).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -40,10 +43,12 @@ PRESETS = {"paper": ("full", "trial_paper", "the paper setting"),
 
 
 def main(trials: int | None, workers: int, which: str, keep: list[str] | None,
-         first: int | None, argv: str) -> None:
+         first: int | None, argv: str, limit: float | None = None, out: str | None = None
+         ) -> None:
     t0 = time.perf_counter()
     load_before = os.getloadavg()
     base, name, setting = PRESETS[which]
+    name = out or name
     over: dict = {}
     if trials:
         over["trials"] = trials
@@ -51,6 +56,8 @@ def main(trials: int | None, workers: int, which: str, keep: list[str] | None,
         over["keep"] = keep
     if first is not None:
         over["first_seed"] = first
+    if limit is not None:
+        over["time_limit"] = limit
     preset = T.STUDY.preset(base, over)
     plan = T.STUDY.plan(preset)
     RESULTS.mkdir(parents=True, exist_ok=True)
@@ -88,11 +95,16 @@ if __name__ == "__main__":
     ap.add_argument("--points", default=None,
                     help="comma-separated point labels to keep, e.g. 'ilp mix grid h1'")
     ap.add_argument("--first-seed", type=int, default=None)
+    ap.add_argument("--time-limit", type=float, default=None)
+    ap.add_argument("--out", default=None, help="the results' name (default by preset)")
     a = ap.parse_args()
+    if a.out is not None and (not a.out or "/" in a.out or a.out.startswith(".")):
+        print(f"bench_trial.py: --out {a.out!r}: must be a plain file name", file=sys.stderr)
+        sys.exit(2)
     try:
         main(a.trials, a.workers, "scale" if a.scale else "heldout" if a.heldout else "paper",
              [p.strip() for p in a.points.split(",")] if a.points else None, a.first_seed,
-             " ".join(sys.argv[1:]))
+             shlex.join(sys.argv[1:]), a.time_limit, a.out)
     except InvalidArgumentError as e:
         print(f"bench_trial.py: {e}", file=sys.stderr)
         sys.exit(2)

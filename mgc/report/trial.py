@@ -11,7 +11,11 @@ planner x belief with horizon 1. Trial t of every point runs on seed ``first_see
 random numbers), so each point's difference from ``greedy`` and from ``ilp`` (the paper's
 objective, no belief, horizon 1) is a paired 95% interval over the trials
 (:func:`mgc.sim.study.paired`). A preset's ``keep`` (point labels, :func:`label`) runs those
-points alone; the references are always among them.
+points alone; the references are always among them. A preset's ``time_limit`` (seconds,
+default None: none) is the method's limit per round of every planner but greedy over one
+round, ``ilp`` included (its time-limited form: the incumbent with its proven bound, the
+status in each trial's ``planner_statuses``); ``lookahead_time_limit`` is that of the
+planners over two rounds.
 
 Claims (all findings beyond the paper, each on its paired interval):
 
@@ -54,7 +58,8 @@ from mgc.sim.sweep import simulator_version, trial_jobs
 from mgc.studies.jobs import Job
 from mgc.studies.store import write_table
 
-__all__ = ["QUICK", "FULL", "SCALE", "HELDOUT", "STUDY", "TrialStudy", "points", "analyse_rows", "claims",
+__all__ = ["QUICK", "FULL", "SCALE", "HELDOUT", "STUDY", "TrialStudy", "points",
+           "first_seed", "time_limit", "analyse_rows", "claims",
            "markdown", "manoeuvre_task", "plot_points", "plot_search", "label"]
 
 #: The issue's goal: tracked at least this many times ilp's.
@@ -76,11 +81,14 @@ FULL: dict[str, Any] = {
 
 #: 100 robots (the issue's second setting): the paper's world scaled to keep the density
 #: of robots and targets (50 targets per 8 robots), the references, the grid belief and the
-#: coverage objective (the paper setting's best), one round ahead (a costing trial of greedy
-#: over two rounds: benchmarks/results/trial_scale.md).
+#: coverage objective (the paper setting's best), one round ahead. ``ilp coverage none h1``
+#: is left out: one trial of it cost 126 s (against 72 s with the grid belief, 14 s for
+#: ilp on the paper's objective, on one worker at load 6-8).
 SCALE: dict[str, Any] = {
     **FULL, "robots": 100, "targets": 625, "world": 70.7, "objectives": ["quality", "coverage"],
     "horizons": [1],
+    "keep": ["greedy quality grid h1", "ilp quality grid h1", "greedy coverage none h1",
+             "greedy coverage grid h1", "ilp coverage grid h1"],
 }
 
 #: The goal's check on held-out seeds: the point that cleared the goal best at the full
@@ -147,9 +155,22 @@ def points(preset: Mapping[str, Any]) -> list[dict[str, Any]]:
     return out
 
 
+def time_limit(preset: Mapping[str, Any]) -> float | None:
+    """The preset's ``time_limit`` (module docstring): None or a number of seconds > 0."""
+    v = preset.get("time_limit")
+    if v is None:
+        return None
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) \
+            or not np.isfinite(v) or v <= 0:
+        raise InvalidArgumentError("time_limit", v, "must be None or a number of seconds > 0")
+    return float(v)
+
+
 def _params(preset: Mapping[str, Any], p: Mapping[str, Any], seed: int) -> dict[str, Any]:
     q = _base(preset)
     q.update(planner=p["planner"], seed=seed)
+    if p["horizon"] == 1 and p["planner"] != "greedy" and time_limit(preset) is not None:
+        q["time_limit"] = time_limit(preset)
     if p["objective"] != "quality":
         q["objective"] = p["objective"]
     if p["belief"] != "none":
@@ -186,11 +207,22 @@ def analyse_rows(preset: Mapping[str, Any], rows: Mapping[str, list[dict[str, An
             "minus_goal": S.paired(mine, scaled, "x"),
             "planner_ms_mean": 1e3 * float(per_round.mean()),
             "planner_ms_max": 1e3 * float(per_round.max()),
+            "rounds_over": int((per_round > round_seconds).sum()), "rounds": int(per_round.size),
             "within_round": bool(per_round.max() <= round_seconds),
+            "planner_statuses": _statuses(rs),
         })
     return {"params": dict(preset), "round_seconds": round_seconds,
             "trials": len(greedy), "points": out,
             "rows": [r for rs in rows.values() for r in rs]}
+
+
+def _statuses(rs: Sequence[Mapping[str, Any]]) -> dict[str, int]:
+    """The planner statuses of every round of ``rs``, counted (absent: none recorded)."""
+    out: dict[str, int] = {}
+    for r in rs:
+        for k, v in (r.get("planner_statuses") or {}).items():
+            out[k] = out.get(k, 0) + int(v)
+    return dict(sorted(out.items()))
 
 
 def _ci(d: Mapping[str, float], fmt: str = ".2f") -> str:
@@ -272,14 +304,21 @@ def markdown(data: Mapping[str, Any], cl: Sequence[Claim]) -> str:
     lines = [f"{data['trials']} trials a point: {p['robots']} robots, {p['targets']} targets "
              f"up to {p['max_target_speed']:g} m/s, {p['rounds']} rounds of 2 s; trial t of "
              f"every point on seed {f'{s0} + t' if s0 else 't'} (seeds {_seeds(data)}, "
-             "common random numbers), differences paired, 95% intervals.", "",
+             "common random numbers), differences paired, 95% intervals."
+             + (f" Every planner but greedy over one round has a time limit of "
+                f"{time_limit(p):g} s a round (statuses below)." if time_limit(p) else ""),
+             "",
              "| point | tracked | minus greedy | minus ilp | re-acquired | views per target | "
-             "planner ms/round (mean, max) |", "|---|---|---|---|---|---|---|"]
+             f"planner ms/round (mean, max; rounds over {data['round_seconds']:g} s) | "
+             "round statuses |", "|---|---|---|---|---|---|---|---|"]
     for q in data["points"]:
         lines.append(f"| {q['point']} | {_ci(q['tracked'])} | {_ci(q['minus_greedy'])} | "
                      f"{_ci(q['minus_ilp'])} | {_ci(q['reacquired'], '.1f')} | "
                      f"{_ci(q['views_per_target'])} | {q['planner_ms_mean']:.0f}, "
-                     f"{q['planner_ms_max']:.0f} |")
+                     f"{q['planner_ms_max']:.0f}; {q['rounds_over']} of "
+                     f"{q['rounds']} | "
+                     + (", ".join(f"{k} {v}" for k, v in q["planner_statuses"].items())
+                        or "-") + " |")
     lines += ["", "| claim | kind | verdict | evidence |", "|---|---|---|---|"]
     for c in cl:
         lines.append(f"| {c.text} | {c.kind} | {c.verdict} | {c.evidence_text} |")
@@ -454,7 +493,12 @@ class TrialStudy(Study):
                 "Beliefs over lost targets (`--belief grid`), objectives that value tracking "
                 "over time (`--objective coverage|mix`) and a receding-horizon planner "
                 "(`--horizon 2`) against `greedy` and `ilp` on the paper's objective. A finding "
-                "holds when its paired 95% interval is on the claimed side of 0."]
+                "holds when its paired 95% interval is on the claimed side of 0. Unless the "
+                "preset fixes the point judged against the +10% goal beforehand "
+                "(`goal_point`), it is the point tracking most on the same seeds, which "
+                "favours it; the goal's check on seeds never used for that choice is "
+                "`python benchmarks/bench_trial.py --heldout` (the preset `HELDOUT`: seeds "
+                "1000-1019, `benchmarks/results/trial_heldout.md`)."]
         figs = [Figure("trial_points", "Each point's targets tracked minus ilp's (paired).",
                        tuple(formats)),
                 Figure("trial_search", "A search manoeuvre: robots flying to a lost target's "

@@ -177,3 +177,44 @@ def test_a_goal_point_fixed_beforehand_is_judged_whatever_tracks_most():
     assert "chosen on these same seeds, which favours it" in best.text
     assert "seeds 0-9" in best.text
     assert "seed 1000 + t (seeds 1000-1009" in T.markdown(data, T.claims(data))
+
+
+def test_a_time_limit_reaches_every_one_round_planner_but_greedy():
+    pre = {**T.SCALE, "time_limit": 1.5}
+    p = {"planner": "ilp", "objective": "coverage", "belief": "grid", "horizon": 1}
+    assert T._params(pre, p, 4)["time_limit"] == 1.5
+    assert "time_limit" not in T._params(pre, {**p, "planner": "greedy"}, 4)
+    assert "time_limit" not in T._params(T.SCALE, p, 4)  # none unless set
+    ahead = T._params({**T.QUICK, "time_limit": 1.5}, {**p, "objective": "quality",
+                                                         "horizon": 2}, 0)
+    assert ahead["time_limit"] == T.QUICK["lookahead_time_limit"]  # the lookahead's own
+    assert SimulationConfig.from_dict(T._params(pre, p, 4)).time_limit == 1.5
+    with_limit = T.STUDY.plan(T.STUDY.preset("quick", {"time_limit": 1.5}))
+    without = T.STUDY.plan(T.STUDY.preset("quick"))
+    key = {n: [j.key for j in js] for n, js in without.context["jobs"].items()}
+    for n, js in with_limit.context["jobs"].items():
+        same = [j.key for j in js] == key[n]
+        assert same == (n.startswith("greedy") or n.endswith("h2")), n
+
+
+@pytest.mark.parametrize("bad", [0, -1.0, float("inf"), float("nan"), "1", True])
+def test_a_bad_time_limit_is_a_clear_error(bad):
+    with pytest.raises(InvalidArgumentError, match="time_limit"):
+        T._params({**T.QUICK, "time_limit": bad}, T.points(T.QUICK)[1], 0)
+
+
+def test_round_statuses_and_rounds_over_the_round_are_counted():
+    data = _data(better=4.0, worse=1.0, slow_seconds=2.5)
+    rows = {}
+    for r in data["rows"]:
+        rows.setdefault(r["point"], []).append(
+            {**r, "planner_statuses": {"optimal": 3, "time_limit": 1}})
+    again = T.analyse_rows({**T.QUICK, "time_limit": 1.5}, rows)
+    pt = {p["point"]: p for p in again["points"]}
+    slow = pt["ilp quality grid h1"]
+    assert slow["planner_statuses"] == {"optimal": 30, "time_limit": 10}
+    assert (slow["rounds_over"], slow["rounds"]) == (40, 40)
+    assert pt["greedy quality none h1"]["rounds_over"] == 0
+    md = T.markdown(again, T.claims(again))
+    assert "40 of 40 | optimal 30, time_limit 10 |" in md
+    assert "time limit of 1.5 s a round" in md
