@@ -72,10 +72,12 @@ def main(trials: int | None, workers: int, which: str, keep: list[str] | None,
                              ("search", T.plot_search, data["search"])):
         plot(what, check_path(RESULTS / f"{name}_{stem}.png"))
     seconds = time.perf_counter() - t0
+    own = sum(o.row["seconds"] or 0.0 for o in rep.outcomes)
     head = (f"# Planning for the trial ({setting})\n\n"
             f"`python benchmarks/bench_trial.py {argv}`: "
             f"{len(plan.all_jobs)} trials in {seconds:.0f} s on {workers} worker processes "
-            f"({sum(o.cached for o in rep.outcomes)} answered from the store), load average "
+            f"({sum(o.cached for o in rep.outcomes)} answered from the store; the trials' "
+            f"own seconds when computed, summed: {own:.0f} s; {rep.errors} errors), load average "
             f"{load_before[0]:.1f} before, {load_after[0]:.1f} after. Figures: "
             f"`{name}_points.png`, `{name}_search.png`.\n\n")
     doc = {k: v for k, v in data.items() if k != "rows"}
