@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from mgc.report import trial as T
+from mgc.errors import InvalidArgumentError
 from mgc.report.document import CHECK, FINDING, Output
 from mgc.sim.config import SimulationConfig
 from mgc.studies import Store, run_jobs
@@ -117,3 +118,103 @@ def test_the_quick_preset_end_to_end(tmp_path):
     w, h = search["world"]
     assert len(search["weights"]) == search["cells"][0] * search["cells"][1]
     assert sum(search["weights"]) >= 0 and np.asarray(search["robots"]).shape[1] == 2
+
+
+def test_first_seed_shifts_every_point_to_the_same_fresh_seeds():
+    base = T.STUDY.plan(T.STUDY.preset("quick"))
+    moved = T.STUDY.plan(T.STUDY.preset("quick", {"first_seed": 1000}))
+    for name, jobs in moved.context["jobs"].items():
+        assert [j.labels["seed"] for j in jobs] == [1000, 1001]  # common random numbers
+        assert [j.input["seed"] for j in jobs] == [1000, 1001]
+        old = base.context["jobs"][name]
+        # the same configurations but for the seed: no stored trial is shared
+        assert [{**j.input, "seed": 0} for j in jobs] == [{**j.input, "seed": 0} for j in old]
+        assert not {j.key for j in jobs} & {j.key for j in old}
+    again = T.STUDY.plan(T.STUDY.preset("quick", {"first_seed": 1000}))
+    assert [j.key for j in again.all_jobs] == [j.key for j in moved.all_jobs]  # deterministic
+    assert T.first_seed(T.QUICK) == 0 and T.first_seed(T.HELDOUT) == 1000
+
+
+@pytest.mark.parametrize("bad", [-1, 1.5, "3", True, None])
+def test_a_bad_first_seed_is_a_clear_error(bad):
+    with pytest.raises(InvalidArgumentError, match="first_seed"):
+        T.STUDY.plan(T.STUDY.preset("quick", {"first_seed": bad}))
+
+
+def test_keep_runs_the_named_points_and_the_references():
+    pts = T.points({**T.FULL, "keep": ["ilp coverage grid h1"]})
+    assert [T.label(p) for p in pts] == ["greedy quality none h1", "ilp quality none h1",
+                                         "ilp coverage grid h1"]
+    held = T.points(T.HELDOUT)
+    assert [T.label(p) for p in held] == T.HELDOUT["keep"]
+    plan = T.STUDY.plan(T.HELDOUT)
+    seeds = {j.input["seed"] for js in plan.context["jobs"].values() for j in js}
+    assert seeds == set(range(1000, 1020))  # disjoint from the full preset's seeds 0-19
+    assert not seeds & set(range(T.FULL["trials"]))
+
+
+@pytest.mark.parametrize("over, field", [
+    ({"keep": ["ilp coverage grid h3"]}, "keep"),
+    ({"keep": "ilp coverage grid h1"}, "keep"),
+    ({"goal_point": "ilp mix grid h1"}, "goal_point"),  # not kept
+    ({"goal_point": "ilp quality none h1"}, "goal_point"),  # a reference
+])
+def test_bad_points_are_a_clear_error(over, field):
+    with pytest.raises(InvalidArgumentError, match=field):
+        T.points({**T.HELDOUT, **over})
+
+
+def test_a_goal_point_fixed_beforehand_is_judged_whatever_tracks_most():
+    data = _data(better=4.0, worse=1.0)
+    data["params"] = {**data["params"], "goal_point": "greedy mix none h1",
+                      "first_seed": 1000}
+    goal = next(c for c in T.claims(data) if "at least 10%" in c.text)
+    # the fixed point tracks 1 less than ilp: the goal fails, though another point clears it
+    assert goal.held is False and "fixed before these seeds: greedy mix none h1" in goal.text
+    assert "seeds 1000-1009" in goal.text and "clears the goal: ilp quality grid h1" in (
+        goal.evidence)
+    best = next(c for c in T.claims(_data(better=4.0, worse=1.0)) if "at least 10%" in c.text)
+    assert "chosen on these same seeds, which favours it" in best.text
+    assert "seeds 0-9" in best.text
+    assert "seed 1000 + t (seeds 1000-1009" in T.markdown(data, T.claims(data))
+
+
+def test_a_time_limit_reaches_every_one_round_planner_but_greedy():
+    pre = {**T.SCALE, "time_limit": 1.5}
+    p = {"planner": "ilp", "objective": "coverage", "belief": "grid", "horizon": 1}
+    assert T._params(pre, p, 4)["time_limit"] == 1.5
+    assert "time_limit" not in T._params(pre, {**p, "planner": "greedy"}, 4)
+    assert "time_limit" not in T._params(T.SCALE, p, 4)  # none unless set
+    ahead = T._params({**T.QUICK, "time_limit": 1.5}, {**p, "objective": "quality",
+                                                         "horizon": 2}, 0)
+    assert ahead["time_limit"] == T.QUICK["lookahead_time_limit"]  # the lookahead's own
+    assert SimulationConfig.from_dict(T._params(pre, p, 4)).time_limit == 1.5
+    with_limit = T.STUDY.plan(T.STUDY.preset("quick", {"time_limit": 1.5}))
+    without = T.STUDY.plan(T.STUDY.preset("quick"))
+    key = {n: [j.key for j in js] for n, js in without.context["jobs"].items()}
+    for n, js in with_limit.context["jobs"].items():
+        same = [j.key for j in js] == key[n]
+        assert same == (n.startswith("greedy") or n.endswith("h2")), n
+
+
+@pytest.mark.parametrize("bad", [0, -1.0, float("inf"), float("nan"), "1", True])
+def test_a_bad_time_limit_is_a_clear_error(bad):
+    with pytest.raises(InvalidArgumentError, match="time_limit"):
+        T._params({**T.QUICK, "time_limit": bad}, T.points(T.QUICK)[1], 0)
+
+
+def test_round_statuses_and_rounds_over_the_round_are_counted():
+    data = _data(better=4.0, worse=1.0, slow_seconds=2.5)
+    rows = {}
+    for r in data["rows"]:
+        rows.setdefault(r["point"], []).append(
+            {**r, "planner_statuses": {"optimal": 3, "time_limit": 1}})
+    again = T.analyse_rows({**T.QUICK, "time_limit": 1.5}, rows)
+    pt = {p["point"]: p for p in again["points"]}
+    slow = pt["ilp quality grid h1"]
+    assert slow["planner_statuses"] == {"optimal": 30, "time_limit": 10}
+    assert (slow["rounds_over"], slow["rounds"]) == (40, 40)
+    assert pt["greedy quality none h1"]["rounds_over"] == 0
+    md = T.markdown(again, T.claims(again))
+    assert "40 of 40 | optimal 30, time_limit 10 |" in md
+    assert "time limit of 1.5 s a round" in md
