@@ -144,9 +144,12 @@ def _sum_up(values: Any, n_terms: int, exact: bool = False) -> float:
 def _result(
     instance: Instance, method: str, assignment: np.ndarray, order: list[int],
     candidates: list[int], gains: list[float], f_upper: float, prefix_bounds: list[float],
-    t0: float, extra: dict[str, Any],
+    t0: float, extra: dict[str, Any], cov: np.ndarray | None = None,
 ) -> Result:
-    cov = coverage(instance, assignment)
+    """The Result of a greedy run; ``cov``: the coverage of ``assignment`` when the caller
+    has it (the same floats :func:`mgc.objective.coverage` computes: a maximum is exact)."""
+    if cov is None:
+        cov = coverage(instance, assignment)
     objective = value_of_coverage(cov)  # = evaluate(instance, assignment), its coverage kept
     bound, w, p_best = greedy_certificate(instance, candidates, f_upper, prefix_bounds, cov)
     if w is not None and bound <= objective * (1.0 + 1e-12):
@@ -163,7 +166,7 @@ def _result(
              **extra}
     return Result(
         method=method, status=Status.APPROXIMATE, objective=objective,
-        assignment=tuple(int(a) for a in assignment), bound=bound,
+        assignment=tuple(np.asarray(assignment).tolist()), bound=bound,
         seconds=time.perf_counter() - t0,
         message=f"Algorithm 1 (greedy): objective >= OPT/2; bound from {kind}",
         stats=stats, certificate=w,
@@ -220,15 +223,17 @@ def _exact_sign_py(indptr, indices, data, cov, a, b):  # pragma: no cover - comp
     return 0
 
 
-def _robot_range_py(j, offsets, gains, ops, rowsum, err, hi, lo):  # pragma: no cover - compiled
-    """Robot j's largest upper value max(g~ + e) into hi[j], largest lower value into lo[j]."""
+def _robot_range_py(j, offsets, state, err, hi, lo):  # pragma: no cover - compiled
+    """Robot j's largest upper value max(g~ + e) into hi[j], largest lower value into lo[j]
+    (``state``: the kernel's candidate rows, :data:`_GAIN`, :data:`_OPS`, :data:`_ROWSUM`)."""
     h, low = -1.0, -1.0
     for c in range(offsets[j], offsets[j + 1]):
-        ec = err * ops[c] * rowsum[c]
-        if gains[c] + ec > h:
-            h = gains[c] + ec
-        if gains[c] - ec > low:
-            low = gains[c] - ec
+        ec = err * state[c, _OPS] * state[c, _ROWSUM]
+        g = state[c, _GAIN]
+        if g + ec > h:
+            h = g + ec
+        if g - ec > low:
+            low = g - ec
     hi[j] = h
     lo[j] = low
 
@@ -259,37 +264,60 @@ _block_range = _block_range_py
 #: contenders are found from the blocks' maxima, not by a scan of every robot).
 _BLOCK = 32
 
+#: Columns of the kernel's per-candidate state, one row of 32 bytes per candidate (the
+#: update of a candidate touches one cache line, not one per array): the float gain g~,
+#: the operation count of its error bound, its row sum S_c, and its robot (a float, exact
+#: below 2^53).
+_GAIN, _OPS, _ROWSUM, _ROBOT = 0, 1, 2, 3
+
 
 def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, robot_of,
-                   n_targets, exact_data, assignment, order, chosen, step_gains,
-                   prefix_bounds, counters):  # pragma: no cover - compiled
+                   exact_data, assignment, order, chosen, step_gains, prefix_bounds,
+                   counters, cov, sink):  # pragma: no cover - compiled
     """Algorithm 1 with incremental gains and the exact tie rule (module docstring).
 
     Fills ``assignment``, ``order``, ``chosen``, ``step_gains`` (length k; float gains),
-    ``prefix_bounds`` (length k + 1; upper bounds, rounded up) and ``counters`` (gain
-    updates, exact comparisons); returns an upper bound on f(G). ``exact_data``: every float
-    sum of the data is exact (:attr:`mgc.Instance.exact_grid`), so there are no errors to
-    bound and equal floats are exact ties.
+    ``prefix_bounds`` (length k + 1; upper bounds, rounded up), ``counters`` (gain
+    updates, exact comparisons) and ``cov`` (length n, zeros on entry: the coverage of the
+    picks on return); returns an upper bound on f(G). ``exact_data``: every float sum of
+    the data is exact (:attr:`mgc.Instance.exact_grid`), so there are no errors to bound
+    and equal floats are exact ties.
+
+    The update after a pick is the one place that reads memory at random (the columns of
+    the picked row's targets, then the rows of the candidates in them); it runs in phases
+    so that the reads of one phase are independent of each other and the processor keeps
+    many of them in flight: (1) the picked row's targets whose coverage rises, their
+    columns' extents and old coverage; (2) a read of every cache line of those columns and
+    of every candidate row they name, summed into ``sink`` so that the compiler keeps the
+    reads; (3) the gain updates, now from cache, in the same order and with the same float
+    operations as a single pass (so every gain, bound and choice is bit-for-bit the one a
+    single pass computes).
     """
     k = offsets.shape[0] - 1
     n_cand = indptr.shape[0] - 1
     err = 0.0 if exact_data else 1.01 * 2.0 ** -53
-    gains = np.zeros(n_cand)
-    rowsum = np.zeros(n_cand)
-    ops = np.zeros(n_cand)
+    state = np.zeros((n_cand, 4))
+    longest = 0
     for c in range(n_cand):
         s = 0.0
         for e in range(indptr[c], indptr[c + 1]):
             s += data[e]
-        gains[c] = s
-        rowsum[c] = s
-        ops[c] = indptr[c + 1] - indptr[c]
+        state[c, _GAIN] = s
+        state[c, _ROWSUM] = s
+        state[c, _OPS] = indptr[c + 1] - indptr[c]
+        state[c, _ROBOT] = robot_of[c]
+        longest = max(longest, indptr[c + 1] - indptr[c])
     hi = np.zeros(k)
     lo = np.zeros(k)
     for j in range(k):
-        _robot_range(j, offsets, gains, ops, rowsum, err, hi, lo)
+        _robot_range(j, offsets, state, err, hi, lo)
     hip = np.maximum(hi, 0.0)
-    cov = np.zeros(n_targets)
+    # phase (1) of an update: the picked row's targets whose coverage rises
+    rise_q = np.zeros(longest)
+    rise_old = np.zeros(longest)
+    col_lo = np.zeros(longest, dtype=np.int64)
+    col_hi = np.zeros(longest, dtype=np.int64)
+    touched = 0.0
     is_open = np.ones(k, dtype=np.bool_)
     dirty = np.zeros(k, dtype=np.bool_)
     dirty_list = np.zeros(k, dtype=np.int64)
@@ -326,51 +354,69 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
                 if not is_open[j] or hi[j] < threshold:
                     continue
                 for c in range(offsets[j], offsets[j + 1]):
-                    ec = err * ops[c] * rowsum[c]
-                    if gains[c] + ec < threshold:
+                    ec = err * state[c, _OPS] * state[c, _ROWSUM]
+                    gc = state[c, _GAIN]
+                    if gc + ec < threshold:
                         continue
                     if best < 0:
                         best, best_e = c, ec
-                    elif gains[c] - ec > gains[best] + best_e:
+                    elif gc - ec > state[best, _GAIN] + best_e:
                         best, best_e = c, ec
-                    elif gains[c] + ec >= gains[best] - best_e and not exact_data:
+                    elif gc + ec >= state[best, _GAIN] - best_e and not exact_data:
                         exact += 1
                         if _exact_sign(indptr, indices, data, cov, c, best) > 0:
                             best, best_e = c, ec
         j_star = robot_of[best]
-        g = gains[best]
+        g = state[best, _GAIN]
         assignment[j_star] = best - offsets[j_star]
         order[p] = j_star
         chosen[p] = best
         step_gains[p] = g
         f_up += g + best_e
         is_open[j_star] = False
-        n_dirty = 0
+        # (1) targets whose coverage rises (no branch on the coverage just read: the
+        # entry is written and kept only if it rises)
+        n_rise = 0
         for e in range(indptr[best], indptr[best + 1]):
             t = indices[e]
             q = data[e]
             old = cov[t]
-            if q <= old:
-                continue
-            for e2 in range(c_indptr[t], c_indptr[t + 1]):
+            rise_q[n_rise] = q
+            rise_old[n_rise] = old
+            col_lo[n_rise] = c_indptr[t]
+            col_hi[n_rise] = c_indptr[t + 1]
+            cov[t] = max(old, q)
+            n_rise += q > old
+        # (2) bring their columns and the candidate rows they name into cache
+        for i in range(n_rise):
+            for e2 in range(col_lo[i], col_hi[i], 4):
+                touched += c_data[e2] + c_rows[e2]
+        for i in range(n_rise):
+            for e2 in range(col_lo[i], col_hi[i]):
+                touched += state[c_rows[e2], _GAIN]
+        # (3) the gain updates, target by target in row order
+        n_dirty = 0
+        for i in range(n_rise):
+            q = rise_q[i]
+            old = rise_old[i]
+            for e2 in range(col_lo[i], col_hi[i]):
                 qv = c_data[e2]
                 if qv > old:
                     r = c_rows[e2]
                     delta = (qv - old) - max(qv - q, 0.0)
-                    gains[r] = max(gains[r] - delta, 0.0)
-                    ops[r] += 4.0
-                    jr = robot_of[r]
+                    state[r, _GAIN] = max(state[r, _GAIN] - delta, 0.0)
+                    state[r, _OPS] += 4.0
+                    jr = int(state[r, _ROBOT])
                     if not dirty[jr]:
                         dirty[jr] = True
                         dirty_list[n_dirty] = jr
                         n_dirty += 1
                     updates += 1
-            cov[t] = q
         block_dirty[j_star // width] = True
         for d in range(n_dirty):
             j = dirty_list[d]
             dirty[j] = False
-            _robot_range(j, offsets, gains, ops, rowsum, err, hi, lo)
+            _robot_range(j, offsets, state, err, hi, lo)
             hip[j] = max(hi[j], 0.0)
             block_dirty[j // width] = True
         for d in range(n_dirty + 1):
@@ -380,6 +426,7 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
                 _block_range(b, width, k, is_open, hi, lo, bhi, blo)
     counters[0] = updates
     counters[1] = exact
+    sink[0] = touched
     if f_up > 0.0 and not exact_data:
         f_up = np.nextafter(f_up * (1.0 + err * (k + 1)), np.inf)
     return f_up
@@ -451,14 +498,15 @@ def _run_kernel(instance: Instance, kernel) -> tuple[Any, ...]:
     step_gains = np.zeros(k)
     prefix_bounds = np.zeros(k + 1)
     counters = np.zeros(2, dtype=np.int64)
+    cov = np.zeros(instance.n_targets)
     f_upper = kernel(
         instance.indptr, instance.indices, instance.data,
         np.asarray(csc.indptr, dtype=np.int64), np.asarray(csc.indices, dtype=np.int64),
         csc.data, instance.offsets, np.asarray(instance.robot_of, dtype=np.int64),
-        instance.n_targets,
         instance.exact_grid > 0, assignment, order, chosen, step_gains, prefix_bounds, counters,
+        cov, np.zeros(1),
     )
-    return assignment, order, chosen, step_gains, prefix_bounds, counters, float(f_upper)
+    return assignment, order, chosen, step_gains, prefix_bounds, counters, float(f_upper), cov
 
 
 # ---------------------------------------------------------------------------- numpy rounds
@@ -522,7 +570,8 @@ def _greedy_numpy(instance: Instance) -> tuple[Any, ...]:
         idx = instance.indices[lo:hi]
         cov[idx] = np.maximum(cov[idx], instance.data[lo:hi])
     f_upper = _sum_up(f_terms, k, on_grid)
-    return assignment, order, chosen, step_gains, prefix_bounds, np.array([0, exact]), f_upper
+    return (assignment, order, chosen, step_gains, prefix_bounds, np.array([0, exact]), f_upper,
+            cov)
 
 
 def greedy(instance: Instance, *, engine: Engine = "auto") -> Result:
@@ -542,13 +591,13 @@ def greedy(instance: Instance, *, engine: Engine = "auto") -> Result:
         out = _greedy_numpy(instance)
     else:
         out = _run_kernel(instance, _compiled_kernel() if used == "numba" else _greedy_kernel)
-    assignment, order, chosen, step_gains, prefix_bounds, counters, f_upper = out
+    assignment, order, chosen, step_gains, prefix_bounds, counters, f_upper, cov = out
     extra: dict[str, Any] = {"engine": used, "gain_updates": int(counters[0]),
                              "exact_comparisons": int(counters[1])}
     if used == "numba" and _COMPILED_NOTE:
         extra["engine_note"] = _COMPILED_NOTE
     return _result(instance, "greedy", assignment, order.tolist(), chosen.tolist(),
-                   step_gains.tolist(), f_upper, prefix_bounds.tolist(), t0, extra)
+                   step_gains.tolist(), f_upper, prefix_bounds.tolist(), t0, extra, cov)
 
 
 def lazy_greedy(instance: Instance) -> Result:
@@ -623,7 +672,7 @@ def lazy_greedy(instance: Instance) -> Result:
     prefix_bounds.append(_sum_up(np.r_[f_terms, np.maximum.reduceat(g + e, offsets[:-1])], 2 * k,
                                  on_grid))
     return _result(instance, "lazy-greedy", assignment, order, chosen, step_gains, f_upper,
-                   prefix_bounds, t0, {"evaluations": evaluations, "exact_comparisons": exact})
+                   prefix_bounds, t0, {"evaluations": evaluations, "exact_comparisons": exact}, cov)
 
 
 #: Algorithm 1's guarantee (Theorem 2 of the paper), shared by both implementations.

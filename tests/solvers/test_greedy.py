@@ -48,6 +48,39 @@ def near_tie_instances(draw):
     return mgc.Instance.from_csr(inst.indptr, inst.indices, data, inst.offsets, inst.n_targets)
 
 
+#: Scales from 1e-300 up (decimal: the scaled qualities are new floats, not the old ones
+#: with another exponent); ``None``: the qualities scaled to sum to 1.5e299 (at most 7.5e299
+#: after the copies below), near the 1e300 an instance may hold
+#: (:data:`mgc.instance.MAX_TOTAL_QUALITY`).
+SCALES = (1e-300, 3.7e-150, 1e-20, 1.0, 7.1e19, 1e150, None)
+
+
+@st.composite
+def scaled_near_tie_instances(draw):
+    """Near ties at an extreme scale: qualities times a scale in 1e-300..1e300 (:data:`SCALES`),
+    then entries nudged at that scale by 1 ulp down or 1e-12 relative down, or up where the
+    total allows, or set equal to another entry (an exact tie of single terms)."""
+    inst = draw(instances(robots=(1, 4), trajectories=(1, 4), targets=(1, 6)))
+    scale = draw(st.sampled_from(SCALES))
+    data = np.array(inst.data)
+    if scale is None:
+        scale = 1.5e299 / data.sum() if data.sum() > 0 else 1e299
+    data = data * scale
+    if data.size:
+        picks = draw(st.lists(st.integers(0, data.size - 1), max_size=4))
+        for e in picks:
+            how = draw(st.sampled_from(["ulp+", "ulp-", "1e-12", "-1e-12", "copy"]))
+            if how == "ulp+":
+                data[e] = np.nextafter(data[e], np.inf)
+            elif how == "ulp-":
+                data[e] = np.nextafter(data[e], 0.0)
+            elif how == "copy":
+                data[e] = data[draw(st.integers(0, data.size - 1))]
+            else:
+                data[e] = data[e] * (1.0 + float(how))
+    return mgc.Instance.from_csr(inst.indptr, inst.indices, data, inst.offsets, inst.n_targets)
+
+
 def _all_agree(inst):
     sigma = algorithm1(inst)
     for engine in ENGINES:
@@ -105,6 +138,34 @@ def test_equal_sums_in_different_orders_are_a_tie():
         assert mgc.solve(inst, method="greedy", engine=engine).stats["order"] == [0, 1]
     assert mgc.solve(inst, method="lazy-greedy").stats["order"] == [0, 1]
     assert algorithm1(inst) == [0, 0]
+
+
+@given(scaled_near_tie_instances())
+def test_matches_literal_transcription_near_ties_at_extreme_scales(inst):
+    """Issue 21 (greedy at speed): the float fast path (gains with error bounds, exact
+    comparisons only where the intervals overlap) picks what exact arithmetic picks, with
+    qualities from 1e-300 to 1e300; the bound stays proven there."""
+    _all_agree(inst)
+    opt = exact_optimum(inst)
+    r = mgc.solve(inst, method="greedy")
+    assert 2 * exact_value(inst, r.assignment) >= opt and Fraction(r.bound) >= opt
+
+
+@pytest.mark.parametrize("scale", [2.0 ** -997, 2.0 ** -500, 1.0, 2.0 ** 500, 2.0 ** 994])
+def test_ulp_and_order_ties_at_extreme_scales(scale):
+    """At binary scales from ~1e-300 to ~1e300 (the tiny terms then subnormal at the low
+    end): gains 1 ulp apart are decided by the ulp, and equal exact sums formed in different
+    orders (floats that differ) are a tie, on every engine."""
+    one, one_plus, tiny = scale, math.nextafter(scale, math.inf), 2.0 ** -53 * scale
+    assert (one + tiny) + tiny != (tiny + tiny) + one
+    ulp = mgc.Instance.from_covers([[{0: one}], [{1: one_plus}], [{2: one}]], n_targets=3)
+    order = mgc.Instance.from_covers([[{0: one, 1: tiny, 2: tiny}], [{3: tiny, 4: tiny, 5: one}]],
+                                     n_targets=6)
+    for engine in ENGINES:
+        assert mgc.solve(ulp, method="greedy", engine=engine).stats["order"] == [1, 0, 2]
+        assert mgc.solve(order, method="greedy", engine=engine).stats["order"] == [0, 1]
+    assert algorithm1(ulp) == [0, 0, 0] and algorithm1(order) == [0, 0]
+    _all_agree(ulp), _all_agree(order)
 
 
 def test_zero_gains_tie_without_an_exact_comparison():
