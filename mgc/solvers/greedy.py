@@ -264,6 +264,10 @@ _block_range = _block_range_py
 #: contenders are found from the blocks' maxima, not by a scan of every robot).
 _BLOCK = 32
 
+#: Rounds whose prefix bounds the kernel sums in one pass (four independent chains of
+#: additions instead of one; the kernel's sum loop names four).
+_BATCH = 4
+
 #: Columns of the kernel's per-candidate state, one row of 32 bytes per candidate (the
 #: update of a candidate touches one cache line, not one per array): the float gain g~,
 #: the operation count of its error bound, its row sum S_c, and its robot (a float, exact
@@ -288,7 +292,7 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
     so that the reads of one phase are independent of each other and the processor keeps
     many of them in flight: (1) the picked row's targets whose coverage rises, their
     columns' extents and old coverage; (2) a read of every cache line of those columns and
-    of every candidate row they name, summed into ``sink`` so that the compiler keeps the
+    of the candidate rows they name, summed into ``sink`` so that the compiler keeps the
     reads; (3) the gain updates, now from cache, in the same order and with the same float
     operations as a single pass (so every gain, bound and choice is bit-for-bit the one a
     single pass computes).
@@ -328,16 +332,39 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
     block_dirty = np.zeros(n_blocks, dtype=np.bool_)
     for b in range(n_blocks):
         _block_range(b, width, k, is_open, hi, lo, bhi, blo)
+    # The prefix bound of round p is f_up + hip[0] + ... + hip[k-1], summed left to right:
+    # a chain of k dependent additions. Rounds are summed _BATCH at a time, each its own
+    # chain in one loop (the same additions in the same order: the same floats), from
+    # snapshots of hip kept up to date by the robots whose hip changed (``changed``).
+    snap = np.empty((k, _BATCH))
+    for j in range(k):
+        for i in range(_BATCH):
+            snap[j, i] = hip[j]
+    snap_f = np.zeros(_BATCH)
+    changed = np.zeros((_BATCH, k), dtype=np.int64)
+    n_changed = np.zeros(_BATCH, dtype=np.int64)
     f_up = 0.0
     updates = 0
     exact = 0
     for p in range(k + 1):
-        total = f_up
-        for j in range(k):  # hip[j] = max(hi[j], 0): adding 0.0 leaves a sum unchanged
-            total += hip[j]
-        if total > 0.0 and not exact_data:
-            total = np.nextafter(total * (1.0 + err * (2 * k + 2)), np.inf)
-        prefix_bounds[p] = total
+        slot = p % _BATCH
+        for q in range(_BATCH):  # the changes of rounds p - _BATCH .. p - 1
+            for d in range(n_changed[q]):
+                j = changed[q, d]
+                snap[j, slot] = hip[j]
+        snap_f[slot] = f_up
+        if slot == _BATCH - 1 or p == k:
+            t0, t1, t2, t3 = snap_f[0], snap_f[1], snap_f[2], snap_f[3]
+            for j in range(k):  # hip[j] = max(hi[j], 0): adding 0.0 leaves a sum unchanged
+                t0 += snap[j, 0]
+                t1 += snap[j, 1]
+                t2 += snap[j, 2]
+                t3 += snap[j, 3]
+            for i in range(slot + 1):
+                total = t0 if i == 0 else t1 if i == 1 else t2 if i == 2 else t3
+                if total > 0.0 and not exact_data:
+                    total = np.nextafter(total * (1.0 + err * (2 * k + 2)), np.inf)
+                prefix_bounds[p - slot + i] = total
         if p == k:
             break
         # the largest lower value over open robots, then the contenders in robot order
@@ -387,13 +414,11 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
             col_hi[n_rise] = c_indptr[t + 1]
             cov[t] = max(old, q)
             n_rise += q > old
-        # (2) bring their columns and the candidate rows they name into cache
+        # (2) bring their columns and the candidate rows they name into cache (every fourth
+        # entry: a cache line holds eight; a robot's candidates share lines of ``state``)
         for i in range(n_rise):
             for e2 in range(col_lo[i], col_hi[i], 4):
-                touched += c_data[e2] + c_rows[e2]
-        for i in range(n_rise):
-            for e2 in range(col_lo[i], col_hi[i]):
-                touched += state[c_rows[e2], _GAIN]
+                touched += c_data[e2] + state[c_rows[e2], _GAIN]
         # (3) the gain updates, target by target in row order
         n_dirty = 0
         for i in range(n_rise):
@@ -419,6 +444,8 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
             _robot_range(j, offsets, state, err, hi, lo)
             hip[j] = max(hi[j], 0.0)
             block_dirty[j // width] = True
+            changed[slot, d] = j
+        n_changed[slot] = n_dirty
         for d in range(n_dirty + 1):
             b = (j_star if d == n_dirty else dirty_list[d]) // width
             if block_dirty[b]:

@@ -91,8 +91,8 @@ from typing import Any, Literal
 import numpy as np
 
 from mgc.instance import Instance
-from mgc.objective import (UNIT_ROUNDOFF, evaluate, marginal_gains, robot_best_gains,
-                           value_upper)
+from mgc.objective import (UNIT_ROUNDOFF, coverage, evaluate, marginal_gains, robot_best_gains,
+                           value_of_coverage, value_upper)
 from mgc.result import OPTIMALITY_TOLERANCE, Result, Status, relative_gap
 from mgc.solvers.formulation import KINDS, Formulation, build, model_nonzeros
 from mgc.errors import SolverError
@@ -105,7 +105,7 @@ from mgc.solvers.highs import BackendAnswer, cancelled, check_options
 from mgc.solvers.lp import backend, choose_lp_options, relaxation, setup_seconds
 from mgc.solvers.portfolio import prepare as prepare_race
 from mgc.solvers.portfolio import race as race_plain
-from mgc.solvers.reductions import Aggregation, split, undominated
+from mgc.solvers.reductions import Aggregation, outline, split, undominated
 from mgc.solvers.reductions import components as find_components
 from mgc.solvers.registry import Guarantee, Method, one
 from mgc.validation import check_choice
@@ -594,25 +594,33 @@ def _component_mips(run: _Run, work: Restriction, groups: list[np.ndarray],
     best_gain = robot_best_gains(sub, marginal_gains(sub, w))
     current = work.forward(run.best)
     improved = current.copy()
-    parts = split(sub, groups)
-    sizes = np.array([p.instance.nnz + p.instance.n_candidates for p in parts], dtype=float)
+    # Each component's targets and size without its instance: most components of a
+    # low-overlap instance are closed by their share of B(w), and building the instance of
+    # each (validated, as every Instance) cost more than all the MIPs (benchmarks/results/
+    # exact_sample_exact2_*). A component's value is the sum of the coverage of its targets
+    # under the whole assignment (no other robot reaches them): the same floats, in the
+    # same order, as evaluating its own instance.
+    shape = outline(sub, groups)
+    sizes = (shape.nnz + shape.candidates).astype(float)
+    cov = coverage(sub, current)
     total = float(w.sum())
     answers: list[_MipAnswer] = []
     closed = 0
     unsolved = float(sizes.sum())
     used_mip_bound = False
     for i in np.argsort(-sizes, kind="stable"):  # largest first; each a share of the time left
-        part = parts[i]
-        own = float(w[part.targets].sum())
-        share_bound = own + float(best_gain[part.robots].sum())
-        mine = current[part.robots]
-        value = evaluate(part.instance, mine)
+        robots, targets = groups[i], shape.targets[i]
+        own = float(w[targets].sum())
+        share_bound = own + float(best_gain[robots].sum())
+        mine = current[robots]
+        value = value_of_coverage(cov[targets])
         limit = _share(run, share * sizes[i] / unsolved)
         unsolved -= sizes[i]
         if relative_gap(value, share_bound) <= OPTIMALITY_TOLERANCE:
             closed += 1
             total += share_bound - own
             continue
+        part = split(sub, [robots])[0]
         if not run.has_time(part.instance):
             total += share_bound - own
             continue

@@ -45,7 +45,8 @@ from scipy.sparse.csgraph import connected_components
 from mgc._csr import concat_ranges
 from mgc.instance import Instance
 
-__all__ = ["undominated", "dominators", "components", "split", "Part", "Aggregation", "interchangeable"]
+__all__ = ["undominated", "dominators", "components", "split", "outline", "Outline", "Part",
+           "Aggregation", "interchangeable"]
 
 
 # ---------------------------------------------------------------------- dominance
@@ -143,6 +144,47 @@ class Part:
     robots: np.ndarray
     targets: np.ndarray
     instance: Instance
+
+
+@dataclass(frozen=True)
+class Outline:
+    """What :func:`split` would give for each group, without building its instance: the
+    group's targets (sorted, as :attr:`Part.targets`), and the stored qualities and the
+    candidates its instance would have (``nnz[g]``, ``candidates[g]``)."""
+
+    targets: list[np.ndarray]
+    nnz: np.ndarray
+    candidates: np.ndarray
+
+
+def outline(instance: Instance, groups: list[np.ndarray]) -> Outline:
+    """The :class:`Outline` of the groups of robots ``groups`` (disjoint, e.g. the
+    :func:`components`: no target gets a positive quality from two groups), in one pass
+    over the data: the parts that need their instance are then built one by one
+    (:func:`split` of ``[groups[g]]``), the others never."""
+    k = instance.n_robots
+    label = np.full(k, -1, dtype=np.int64)
+    for g, robots in enumerate(groups):
+        label[robots] = g
+    pos = instance.data > 0
+    entry_group = label[instance.entry_robot[pos]]
+    mine = entry_group >= 0
+    entry_group = entry_group[mine]
+    tgt = instance.indices[pos][mine].astype(np.int64)
+    n_groups = len(groups)
+    nnz = np.bincount(entry_group, minlength=n_groups)
+    counts = np.diff(instance.offsets)
+    candidates = np.array([int(counts[r].sum()) for r in groups], dtype=np.int64)
+    target_group = np.full(instance.n_targets, -1, dtype=np.int64)
+    target_group[tgt] = entry_group
+    covered = np.flatnonzero(target_group >= 0)          # sorted
+    order = np.argsort(target_group[covered], kind="stable")
+    per = np.bincount(target_group[covered], minlength=n_groups)
+    bounds = np.zeros(n_groups + 1, dtype=np.int64)
+    np.cumsum(per, out=bounds[1:])
+    ordered = covered[order]
+    targets = [ordered[bounds[g]:bounds[g + 1]] for g in range(n_groups)]
+    return Outline(targets, nnz, candidates)
 
 
 def split(instance: Instance, groups: list[np.ndarray]) -> list[Part]:

@@ -11,11 +11,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import mgc
+from mgc.objective import coverage
 from mgc.result import OPTIMALITY_TOLERANCE, status_problems
 from mgc.solvers.formulation import build, model_nonzeros
 from mgc.solvers.ilp import choose_formulation
-from mgc.solvers.reductions import (Aggregation, components, dominators, interchangeable, split,
-                                    undominated)
+from mgc.solvers.reductions import (Aggregation, components, dominators, interchangeable, outline,
+                                    split, undominated)
 from mgc.testing import instances
 
 OFF = {"dominance": False, "components": False, "aggregate": False, "incumbents": False,
@@ -105,6 +106,23 @@ def test_components_share_no_target_and_values_add_up(inst):
         a = np.array([rng.integers(m) for m in inst.trajectory_counts])
         total = sum(mgc.evaluate(p.instance, a[p.robots]) for p in parts)
         assert total == pytest.approx(mgc.evaluate(inst, a), rel=1e-12, abs=1e-12)
+
+
+@given(structured())
+def test_outline_is_what_split_builds(inst):
+    """Each component's targets, stored qualities and candidates without building its
+    instance; a component's value is the sum of the whole coverage over its targets, bit
+    for bit (what ilp's per-component MIPs use to skip the closed ones)."""
+    groups = components(inst)
+    shape = outline(inst, groups)
+    parts = split(inst, groups)
+    a = np.array([int(m) - 1 for m in inst.trajectory_counts])
+    cov = coverage(inst, a)
+    for g, part in enumerate(parts):
+        assert np.array_equal(shape.targets[g], part.targets)
+        assert shape.nnz[g] == part.instance.nnz
+        assert shape.candidates[g] == part.instance.n_candidates
+        assert float(np.sum(cov[shape.targets[g]])) == mgc.evaluate(part.instance, a[part.robots])
 
 
 @given(structured(), st.booleans())
