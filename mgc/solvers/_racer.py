@@ -11,8 +11,11 @@ its standard input until it closes, one at a time:
     ``("answer", {...})``;
 ``("stop",)``
     kills the child of the solve under way (SIGKILL: HiGHS need not reach an interrupt
-    check) and answers ``("stopped",)``; ignored when no solve is under way (its answer
-    was relayed already), so every solve gets exactly one final message.
+    check) and answers ``("stopped",)`` at once; the killed child is reaped afterwards
+    (:data:`REAP_POLL`), so the answer -- which the caller waits for -- does not wait for a
+    low-priority process on a busy machine to be scheduled and exit. Ignored when no solve
+    is under way (its answer was relayed already), so every solve gets exactly one final
+    message.
 
 Messages are length-prefixed pickles (:func:`mgc.solvers._worker.write_message`). The
 server ends when its standard input closes (the parent ended), killing its child first;
@@ -31,6 +34,9 @@ import sys
 import time
 
 from mgc.solvers._worker import _HEADER, write_message
+
+#: Seconds between checks for killed children still to reap.
+REAP_POLL = 0.02
 
 def _die_with_parent() -> None:  # pragma: no cover - runs in the server and its children
     """End this process when its parent does (Linux), and at once if it already has."""
@@ -107,9 +113,11 @@ def main() -> int:  # pragma: no cover - runs in the server process
     load_highspy()
     write_message(answers, ("ready", os.getpid()))
     child, child_r = None, None
+    dying: list[int] = []  # killed children not reaped yet
     while True:
         fds = [0] + ([child_r] if child_r is not None else [])
-        ready, _, _ = select.select(fds, [], [])
+        ready, _, _ = select.select(fds, [], [], REAP_POLL if dying else None)
+        dying = [pid for pid in dying if not _reaped(pid)]
         if child_r is not None and child_r in ready:
             data = _read_all(child_r)
             os.close(child_r)
@@ -148,10 +156,18 @@ def main() -> int:  # pragma: no cover - runs in the server process
                 child, child_r = pid, r
             elif request[0] == "stop" and child is not None:
                 os.kill(child, signal.SIGKILL)
-                os.waitpid(child, 0)
                 os.close(child_r)
+                dying.append(child)
                 child, child_r = None, None
                 write_message(answers, ("stopped",))
+
+
+def _reaped(pid: int) -> bool:  # pragma: no cover - runs in the server process
+    """Reap the killed child ``pid`` if it has exited (True when it is gone)."""
+    try:
+        return os.waitpid(pid, os.WNOHANG)[0] != 0
+    except ChildProcessError:
+        return True
 
 
 def _frame(message: object) -> bytes:

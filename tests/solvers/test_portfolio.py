@@ -76,8 +76,23 @@ def test_a_quick_pipeline_never_starts_the_racer(monkeypatch):
     assert r.stats["plain"]["state"] == "not started"
 
 
+def _exiting(pid: str) -> bool:
+    """Process ``pid`` is gone, a zombie, exiting (PF_EXITING) or has SIGKILL pending."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return True
+    fields = stat.rsplit(")", 1)[1].split()
+    state, flags = fields[0], int(fields[6])
+    pending = [int(line.split()[1], 16) for line in status.splitlines()
+               if line.startswith(("SigPnd:", "ShdPnd:"))]
+    return state in "ZX" or bool(flags & 0x4) or any(m & (1 << (9 - 1)) for m in pending)
+
+
 def test_the_racer_is_stopped_when_the_pipeline_wins():
-    """Its thread has ended and the server has no child left solving."""
+    """Its thread has ended and the server's child is killed when ilp returns (exiting or
+    gone: the server answers the stop without waiting for it to exit), then reaped."""
     inst = mgc.load(LIBRARY)
     r = mgc.solve(inst, method="ilp")
     assert r.status is mgc.Status.OPTIMAL and r.stats["plain"]["state"] == "ran"
@@ -85,6 +100,10 @@ def test_the_racer_is_stopped_when_the_pipeline_wins():
     server = portfolio._server()
     children = Path(f"/proc/{server.process.pid}/task/{server.process.pid}/children")
     if children.exists():  # Linux
+        assert all(_exiting(pid) for pid in children.read_text().split())
+        end = time.monotonic() + 10.0
+        while children.read_text().split() and time.monotonic() < end:
+            time.sleep(0.01)
         assert children.read_text().split() == []
 
 
