@@ -314,6 +314,7 @@ def main(argv: list[str]) -> int:
         jsonl.unlink()
     warm = sample[0][1]
     mgc.solve(warm, method="ilp")  # compile and load once, outside every timing
+    mgc.solve(warm, method="greedy", engine="numba")  # (a small warm instance runs numpy)
     plain(warm, args.limit)
     t_start = time.perf_counter()
     rows = []
