@@ -292,8 +292,8 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
     so that the reads of one phase are independent of each other and the processor keeps
     many of them in flight: (1) the picked row's targets whose coverage rises, their
     columns' extents and old coverage; (2) a read of every cache line of those columns and
-    of the candidate rows they name, summed into ``sink`` so that the compiler keeps the
-    reads; (3) the gain updates, now from cache, in the same order and with the same float
+    of the candidate rows they name, their maximum written to ``sink`` so that the
+    compiler keeps the reads; (3) the gain updates, now from cache, in the same order and with the same float
     operations as a single pass (so every gain, bound and choice is bit-for-bit the one a
     single pass computes).
     """
@@ -415,10 +415,11 @@ def _greedy_kernel(indptr, indices, data, c_indptr, c_rows, c_data, offsets, rob
             cov[t] = max(old, q)
             n_rise += q > old
         # (2) bring their columns and the candidate rows they name into cache (every fourth
-        # entry: a cache line holds eight; a robot's candidates share lines of ``state``)
+        # entry: a cache line holds eight; a robot's candidates share lines of ``state``).
+        # A maximum, not a sum: it cannot overflow (each term is at most the data's total)
         for i in range(n_rise):
             for e2 in range(col_lo[i], col_hi[i], 4):
-                touched += c_data[e2] + state[c_rows[e2], _GAIN]
+                touched = max(touched, c_data[e2] + state[c_rows[e2], _GAIN])
         # (3) the gain updates, target by target in row order
         n_dirty = 0
         for i in range(n_rise):
