@@ -13,7 +13,8 @@ one concept has one value.
 from __future__ import annotations
 
 __all__ = ["OPTIMALITY", "VERIFY", "STORED_RECORD", "VALUE_EQUAL", "GUARANTEE_CHECK",
-           "LP_SOLVER", "IMPROVEMENT", "HIGHS_MIP_GAP", "SECONDS"]
+           "LP_SOLVER", "IMPROVEMENT", "HIGHS_MIP_GAP", "HIGHS_TIGHT_FEASIBILITY", "SECONDS",
+           "INTEGER_ROUNDING"]
 
 #: A result is proven optimal when ``(bound - objective) / max(|objective|, |bound|)`` is at
 #: most this (:func:`mgc.result.relative_gap`).
@@ -47,3 +48,13 @@ HIGHS_MIP_GAP = 1e-10
 
 #: Seconds two clock readings may differ by and still count as the same time.
 SECONDS = 1e-9
+
+#: HiGHS's feasibility tolerances (MIP, primal, dual) in the second, tighter MIP solve that
+#: :mod:`mgc.solvers.ilp` runs when a first solve's dual bound contradicts a feasible
+#: assignment (HiGHS's defaults are 1e-6 and 1e-7).
+HIGHS_TIGHT_FEASIBILITY = 1e-9
+
+#: A quotient within this below an integer counts as that integer when it is rounded up
+#: (``ceil(x - INTEGER_ROUNDING)``: 10.0 / 0.1 is 100.00000000000001 in floats, and a grid
+#: of 101 cells for a 10 m world of 0.1 m cells would be one cell too many).
+INTEGER_ROUNDING = 1e-9

@@ -24,6 +24,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from mgc import tolerances
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.io import to_document
@@ -131,7 +132,7 @@ def worst_table(sizes: Sequence[tuple[int, int, int]], methods: Sequence[str] = 
 
 
 def _fmt_ratio(row: WorstRow) -> str:
-    if abs(row.ratio - row.infimum) <= 1e-9:
+    if abs(row.ratio - row.infimum) <= tolerances.VALUE_EQUAL:  # ratios: at most 1
         return f"{row.ratio:.6f}"
     return f"{row.infimum:.6f} (approached; instance {row.ratio:.6f})"
 

@@ -28,6 +28,7 @@ import math
 
 import numpy as np
 
+from mgc import tolerances
 from mgc.errors import InvalidArgumentError
 from mgc.sim import registry
 from mgc.sim.communication import Network
@@ -120,8 +121,8 @@ class GridBelief(Belief):
 
     def reset(self, n_targets: int, world: World) -> None:
         self.world = world
-        self.nx = max(1, math.ceil(world.width / self.cell - 1e-9))
-        self.ny = max(1, math.ceil(world.height / self.cell - 1e-9))
+        self.nx = max(1, math.ceil(world.width / self.cell - tolerances.INTEGER_ROUNDING))
+        self.ny = max(1, math.ceil(world.height / self.cell - tolerances.INTEGER_ROUNDING))
         wx, wy = world.width / self.nx, world.height / self.ny
         self.side = min(wx, wy)
         gx, gy = np.meshgrid((np.arange(self.nx) + 0.5) * wx, (np.arange(self.ny) + 0.5) * wy)
@@ -162,7 +163,8 @@ class GridBelief(Belief):
         if not rest.any():
             return
         # Spread: as many 3 x 3 shares as the reach needs (ceil of the reach in cells).
-        due = np.ceil(self.max_speed * (t - self.origin) / self.side - 1e-9).astype(np.int64)
+        due = np.ceil(self.max_speed * (t - self.origin) / self.side
+                      - tolerances.INTEGER_ROUNDING).astype(np.int64)
         while True:
             grow = np.flatnonzero(rest & (due > self.spreads))
             if grow.size == 0:

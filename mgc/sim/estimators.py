@@ -42,6 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mgc import tolerances
 from mgc._moved import moved
 from mgc.errors import InvalidArgumentError
 from mgc.sim.communication import Network
@@ -99,7 +100,7 @@ class Estimator(ABC):
 
     def held(self, t: float) -> np.ndarray:
         """Whether each target's track is held at time ``t`` (measured within the timeout)."""
-        return t - self.last <= self.timeout + 1e-9
+        return t - self.last <= self.timeout + tolerances.SECONDS
 
     def grow(self, n_targets: int) -> None:
         """Make room for target ids up to ``n_targets - 1``, keeping every filter (new ids
@@ -117,7 +118,7 @@ class Estimator(ABC):
         """Which targets of ``ids`` had a track that is lost at time ``t`` (measured before,
         not within the timeout): a measurement at ``t`` re-acquires them."""
         last = self.last[ids]
-        return np.isfinite(last) & (t - last > self.timeout + 1e-9)
+        return np.isfinite(last) & (t - last > self.timeout + tolerances.SECONDS)
 
     def observe(self, seen: Measurements, network: Network) -> None:
         """What the team sensed at one sensing step (see the module docstring): the

@@ -44,6 +44,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
+from mgc import tolerances
 from mgc.errors import InvalidInstanceError
 from mgc.instance import Instance
 from mgc.sensing.quality import quality_kinds
@@ -96,7 +97,7 @@ def sampled_instants(steps: int, instants: int) -> np.ndarray:
     """``min(instants, steps)`` evenly spaced indices of a round's ``steps`` sensing
     instants, the last one the round's end: ``ceil((l + 1) steps / instants) - 1``."""
     n = min(int(instants), int(steps))
-    return np.ceil(np.arange(1, n + 1) * steps / n - 1e-9).astype(np.int64) - 1
+    return np.ceil(np.arange(1, n + 1) * steps / n - tolerances.INTEGER_ROUNDING).astype(np.int64) - 1
 
 
 class CoverageObjective(Objective):

@@ -51,6 +51,7 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from mgc import tolerances
 from mgc.errors import InvalidArgumentError, MGCError
 from mgc.params import SENSING_QUALITIES, Param, option_help
 from mgc.validation import (check_bool, check_choice, check_float, check_int, check_positive,
@@ -182,11 +183,11 @@ def _sensing_rate(value: Any, done: Mapping[str, Any]) -> float:
     rate = check_positive("sensing_rate", value)
     seconds = done["round_seconds"]
     steps = seconds * rate
-    if steps < 1 - 1e-9:
+    if steps < 1 - tolerances.INTEGER_ROUNDING:
         raise InvalidArgumentError(
             "round_seconds", seconds,
             f"a round must last at least one sensing step (1 / {rate:g} Hz = {1 / rate:g} s)")
-    if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
+    if abs(steps - round(steps)) > tolerances.INTEGER_ROUNDING * max(1.0, steps):
         raise InvalidArgumentError("round_seconds", seconds,
                                    f"must be a whole number of sensing steps of {1 / rate:g} s")
     return rate

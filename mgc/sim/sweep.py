@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from mgc import __version__
+from mgc import __version__, tolerances
 from mgc.errors import InvalidArgumentError
 from mgc.files import read_config
 from mgc.instance import memory_budget_bytes
@@ -129,7 +129,7 @@ def simulate_task(params: Mapping[str, Any]) -> dict[str, Any]:
 
 
 #: Relative slack of :func:`check_trial`'s comparisons of means (their float rounding).
-CHECK_RTOL = 1e-9
+CHECK_RTOL = tolerances.STORED_RECORD
 
 
 def check_trial(params: Mapping[str, Any], record: Mapping[str, Any],

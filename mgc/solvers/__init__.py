@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from mgc import tolerances
 from mgc.errors import InvalidArgumentError, SolverError
 from mgc.instance import Instance
 from mgc.objective import evaluate
@@ -51,7 +52,7 @@ def _as_result(instance: Instance, record: Method, out: Any) -> Result:
         except InvalidArgumentError as exc:
             raise SolverError(f"method {record.name!r} returned an invalid assignment: {exc}") from None
         objective = evaluate(instance, assignment)
-        if out.bound is not None and out.bound < objective - 1e-9 * abs(objective):
+        if out.bound is not None and out.bound < objective - tolerances.VERIFY * abs(objective):
             raise SolverError(f"method {record.name!r} reported bound {out.bound!r} below the "
                               f"value {objective!r} of its own assignment")
         return out.replace(objective=objective)

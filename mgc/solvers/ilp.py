@@ -90,6 +90,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from mgc import tolerances
 from mgc.instance import Instance
 from mgc.objective import (UNIT_ROUNDOFF, coverage, evaluate, marginal_gains, robot_best_gains,
                            value_of_coverage, value_upper)
@@ -216,8 +217,10 @@ MAX_REST_SHARE = 0.2
 #: Tolerances of the second MIP solve when the first one's dual bound contradicts a feasible
 #: assignment (see :func:`_final_mip`).
 TIGHT_MIP_OPTIONS: dict[str, Any] = {
-    "mip_feasibility_tolerance": 1e-9, "primal_feasibility_tolerance": 1e-9,
-    "dual_feasibility_tolerance": 1e-9, "mip_rel_gap": 1e-10,
+    "mip_feasibility_tolerance": tolerances.HIGHS_TIGHT_FEASIBILITY,
+    "primal_feasibility_tolerance": tolerances.HIGHS_TIGHT_FEASIBILITY,
+    "dual_feasibility_tolerance": tolerances.HIGHS_TIGHT_FEASIBILITY,
+    "mip_rel_gap": tolerances.HIGHS_MIP_GAP,
 }
 
 
@@ -372,8 +375,8 @@ def _inconsistent(form: Formulation, ans: BackendAnswer) -> bool:
     """Do the solver's column values disagree with the objective it reports?"""
     if ans.values is None or ans.objective is None:
         return False
-    return abs(float(form.cost @ ans.values) - ans.objective) > 1e-9 * max(abs(ans.objective),
-                                                                            form.scale)
+    return (abs(float(form.cost @ ans.values) - ans.objective)
+            > tolerances.VALUE_EQUAL * max(abs(ans.objective), form.scale))
 
 
 # ---------------------------------------------------------------------------- the steps

@@ -38,6 +38,7 @@ from typing import Any
 
 import networkx as nx
 
+from mgc import tolerances
 from mgc.errors import InvalidArgumentError
 from mgc.instance import Instance
 from mgc.io import to_document
@@ -307,7 +308,8 @@ def format_graph_rows(rows: Sequence[GraphRow], *, markdown: bool = False) -> st
             "worst ratio", "attained", "status", "structures", "LPs", "seconds")
     body = []
     for r in rows:
-        worst = f"{r.ratio:.6f}" if math.isclose(r.ratio, r.infimum, rel_tol=0, abs_tol=1e-9) \
+        worst = f"{r.ratio:.6f}" if math.isclose(r.ratio, r.infimum, rel_tol=0,
+                                                     abs_tol=tolerances.VALUE_EQUAL) \
             else f"{r.infimum:.6f} (approached; instance {r.ratio:.6f})"
         body.append(("x".join(map(str, r.sizes)), _edges(r.network), str(r.alpha),
                      f"{r.bound:.6f}", "-" if r.family is None else f"{r.family:.6f}", worst,
@@ -318,7 +320,7 @@ def format_graph_rows(rows: Sequence[GraphRow], *, markdown: bool = False) -> st
 
 def summary(rows: Sequence[GraphRow]) -> dict[str, Any]:
     """Counts: graphs, tight family applies, bound met, ratio above the bound, violations."""
-    met = [r for r in rows if r.ratio <= r.bound * (1 + 1e-9)]
+    met = [r for r in rows if r.ratio <= r.bound * (1 + tolerances.VALUE_EQUAL)]
     return {"graphs": len(rows), "tight_family": sum(r.tight for r in rows),
             "bound_met": len(met), "above_bound": len(rows) - len(met),
             "violations": sum(r.violation is not None for r in rows),
