@@ -504,7 +504,9 @@ def plot_fig5(f5: dict, path: Path, *, dpi: float | None = None) -> Path:
 
 def plot_planners(pl: dict, path: Path, *, dpi: float | None = None) -> Path:
     caption = (f"{pl['trials']} trials per bar (95% CI), max target speed "
-               f"{pl['base']['max_target_speed']:g} m/s; planner time is per round, after warm-up.")
+               f"{pl['base']['max_target_speed']:g} m/s; planner time is per round, after "
+               "warm-up: the geometric mean over the trials and the t interval of log time "
+               "(positive by construction).")
     methods = pl["methods"]
     with figure(path, width="page", ncols=2, aspect=0.7, dpi=dpi, caption=caption,
                 title="Planners in the loop") as (fig, (a, b)):
@@ -513,8 +515,9 @@ def plot_planners(pl: dict, path: Path, *, dpi: float | None = None) -> Path:
             for ax, key in ((a, "tracked"), (b, "planner_ms_per_round")):
                 sel = [p for p in pl["points"] if p["planner"] == m]
                 x = np.arange(len(sel)) + (i - (len(methods) - 1) / 2) * width
-                y = np.array([p[key]["mean"] for p in sel])
-                err = np.array([[p[key]["mean"] - p[key]["low"], p[key]["high"] - p[key]["mean"]]
+                centre = "geometric_mean" if key == "planner_ms_per_round" else "mean"
+                y = np.array([p[key][centre] for p in sel])
+                err = np.array([[p[key][centre] - p[key]["low"], p[key]["high"] - p[key][centre]]
                                 for p in sel]).T
                 ax.bar(x, y, width, yerr=err, color=color(i), label=m)
         for ax in (a, b):
@@ -554,7 +557,10 @@ def plot_altitude(alt: dict, path: Path, *, dpi: float | None = None) -> Path:
 
 # ---------------------------------------------------------------------------- tables
 def _ci(d: dict, fmt: str = ".2f") -> str:
-    return f"{d['mean']:{fmt}} [{d['low']:{fmt}}, {d['high']:{fmt}}]"
+    """``centre [low, high]``: the geometric mean for a summary of a positive quantity
+    (:func:`mgc.sim.study.positive_summary`), else the mean."""
+    centre = d.get("geometric_mean", d["mean"])
+    return f"{centre:{fmt}} [{d['low']:{fmt}}, {d['high']:{fmt}}]"
 
 
 def _planner_tables(pl: Mapping[str, Any], explain: Mapping[str, Any] | None) -> list[str]:
@@ -564,7 +570,7 @@ def _planner_tables(pl: Mapping[str, Any], explain: Mapping[str, Any] | None) ->
     lines = ["", f"## Planners in the loop (max speed {pl['base']['max_target_speed']:g} m/s)", "",
              "| robots | planner | tracked | minus greedy (paired) | "
              + " | ".join(label for _, label in EXPLAIN) + " | quality Q | planned objective | "
-             "planner ms / round |", "|---" * (7 + len(EXPLAIN)) + "|"]
+             "planner ms / round (geometric mean) |", "|---" * (7 + len(EXPLAIN)) + "|"]
     for p in pl["points"]:
         d = p["tracked_minus_greedy"]
         e = ex.get((p["robots"], p["planner"]), {})

@@ -42,10 +42,10 @@ import numpy as np
 
 from mgc.sim.config import SimulationConfig
 from mgc.sim.simulation import simulate
-from mgc.sim.sweep import Sweep, mean_ci, run_sweep
+from mgc.sim.sweep import Sweep, mean_ci, positive_ci, run_sweep
 
 __all__ = ["SPEEDS", "ROBOTS", "SCALARS", "QUICK", "FULL", "run_grid", "grid_sweep",
-           "trial_rows", "select", "summary", "paired", "fig4", "fig4_sweeps", "fig4_from_rows", "fig5",
+           "trial_rows", "select", "summary", "positive_summary", "paired", "fig4", "fig4_sweeps", "fig4_from_rows", "fig5",
            "fig5_sweeps", "fig5_task", "fig5_from_rows", "planners", "planners_sweeps",
            "planners_from_rows", "altitude", "altitude_sweeps", "altitude_from_rows",
            "robustness", "robustness_sweeps", "robustness_from_rows", "study_sweeps",
@@ -127,6 +127,16 @@ def summary(rows, metric: str) -> dict[str, float]:
     """Mean and 95% CI of ``metric`` over ``rows``."""
     m, lo, hi = mean_ci([float(r[metric]) for r in rows])
     return {"mean": m, "low": lo, "high": hi, "n": len(rows)}
+
+
+def positive_summary(rows, metric: str) -> dict[str, Any]:
+    """Mean, geometric mean and 95% CI of a positive ``metric`` (a time) over ``rows``: the
+    interval is the t interval of the logs mapped back (:func:`mgc.sim.sweep.positive_ci`), of
+    the geometric mean, so it never reaches below 0; ``mean`` is the arithmetic mean."""
+    vals = [float(r[metric]) for r in rows]
+    g, lo, hi = positive_ci(vals)
+    return {"mean": float(np.mean(vals)) if vals else math.nan, "geometric_mean": g,
+            "low": lo, "high": hi, "n": len(vals), "interval": "t on log values"}
 
 
 def paired(a_rows, b_rows, metric: str) -> dict[str, float]:
@@ -290,7 +300,8 @@ def planners_from_rows(rows: Mapping[str, list[dict[str, Any]]], *,
                        robots: Sequence[int] = (4, 8), speed: float = 0.5, trials: int = 20,
                        rounds: int = 50, targets: int = 50) -> dict[str, Any]:
     """Each planner in the loop at the paper's setting: tracked, quality, planned objective and
-    planner seconds per round, and the paired differences to greedy."""
+    planner milliseconds per round (with the geometric mean and its interval on log time,
+    :func:`positive_summary`), and the paired differences to greedy."""
     base = {"rounds": rounds, "targets": targets, "max_target_speed": speed}
     trials_ = rows["planners"]
     out = []
@@ -304,7 +315,7 @@ def planners_from_rows(rows: Mapping[str, list[dict[str, Any]]], *,
                         "tracked": summary(sel, "mean_tracked"),
                         "quality": summary(sel, "mean_quality"),
                         "planned_objective": summary(sel, "mean_planned_objective"),
-                        "planner_ms_per_round": summary(sel, "planner_ms_per_round"),
+                        "planner_ms_per_round": positive_summary(sel, "planner_ms_per_round"),
                         "tracked_minus_greedy": paired(sel, ref, "mean_tracked") if ref else None,
                         "quality_minus_greedy": paired(sel, ref, "mean_quality") if ref else None})
     return {"base": base, "methods": list(methods), "robots": list(robots), "trials": trials,

@@ -56,7 +56,8 @@ from mgc.validation import check_budget, check_distinct, check_int
 
 __all__ = ["Sweep", "read_parameters", "simulator_version", "simulate_task", "check_trial",
            "MAX_TRIALS", "SWEEP_WORK_LIMIT", "TRIAL_BYTES", "trial_jobs",
-           "run_sweep", "SweepReport", "tidy_rows", "aggregate", "mean_ci", "ROUND_SERIES"]
+           "run_sweep", "SweepReport", "tidy_rows", "aggregate", "mean_ci", "positive_ci",
+           "ROUND_SERIES"]
 
 #: Per-round series kept in each trial's record (``<name>_by_round``).
 ROUND_SERIES = ("tracked", "held", "quality", "planned_objective", "realised_objective",
@@ -416,6 +417,41 @@ def mean_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float,
 
     half = float(t.ppf(0.5 + level / 2, a.size - 1) * a.std(ddof=1) / math.sqrt(a.size))
     return (m, m - half, m + half)
+
+
+def positive_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float, float]:
+    """``(geometric mean, low, high)`` of positive ``values`` (times, costs): the Student-t
+    interval (``level``) of the mean of ``log(values)``, mapped back with ``exp``, so
+    ``0 < low <= geometric mean <= high`` for any sample -- the normal or t interval of the
+    arithmetic mean of three planner times reaches below 0 when one trial is slow (issue 25).
+    It is the interval of the median of a log-normal quantity, and on a log axis its bars are
+    symmetric.
+
+    Fewer than two values, or all equal: the interval is the value itself. A sample with a
+    zero has no geometric mean: then the arithmetic mean and its t interval cut at 0 (the
+    interval intersected with the quantity's range keeps its coverage). Negative or
+    non-finite values are an :class:`~mgc.errors.InvalidArgumentError`.
+
+    >>> positive_ci([1.0, 1.0, 100.0])[1] > 0
+    True
+    >>> positive_ci([2.0, 2.0])
+    (2.0, 2.0, 2.0)
+    """
+    import numpy as np
+
+    a = np.asarray(values, dtype=float)
+    if a.size == 0:
+        return (math.nan, math.nan, math.nan)
+    if not np.isfinite(a).all() or (a < 0).any():
+        raise InvalidArgumentError("values", values, "must be finite and >= 0 (a positive "
+                                   "quantity such as a time)")
+    if (a == 0).any():
+        m, lo, hi = mean_ci(a, level)
+        return (m, max(0.0, lo), hi)
+    if (a == a[0]).all():  # exactly the value (exp(log(x)) may differ from x in the last bit)
+        return (float(a[0]),) * 3
+    g, lo, hi = mean_ci(np.log(a), level)
+    return (float(np.exp(g)), float(np.exp(lo)), float(np.exp(hi)))
 
 
 def aggregate(rows: Sequence[Mapping[str, Any]], keys: Sequence[str],

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import copy
 
+import numpy as np
 import pytest
 
 from mgc.report import simulation as R
@@ -139,6 +140,27 @@ def test_fig4_titles_say_what_the_axes_show(tmp_path, monkeypatch):
     assert "in view" not in a.get_title()
     assert "total" in b.get_title() and "total" in b.get_ylabel()
     assert "the sum" in " ".join(t.get_text() for t in fig.texts)
+
+
+def test_the_planner_time_bars_stay_above_zero(tmp_path, monkeypatch):
+    """Issue 25: random's planner-time bar reached below 0 on the log axis; the bars are the
+    geometric mean and the t interval of log time, and the caption says so."""
+    figs = _figures.capture(monkeypatch)
+    rows = [{"robots": k, "planner": m, "seed": t, "mean_tracked": 5.0 + t, "mean_quality": 1.0,
+             "mean_planned_objective": 1.0, "planner_seconds": sec}
+            for k in (4, 8) for m, secs in (("greedy", (0.02, 0.03, 0.02)),
+                                           ("random", (0.001, 0.002, 0.5)))
+            for t, sec in enumerate(secs)]
+    pl = S.planners_from_rows({"planners": rows}, methods=("greedy", "random"), robots=(4, 8),
+                              trials=3, rounds=10)
+    R.plot_planners(pl, tmp_path / "planners.png")
+    (fig,) = figs
+    b = fig.axes[1]
+    ends = np.concatenate([seg[:, 1] for coll in b.collections for seg in coll.get_segments()])
+    assert len(ends) and ends.min() > 0
+    assert "t interval of log time" in " ".join(t.get_text() for t in fig.texts)
+    table = "\n".join(R._planner_tables(pl, None))
+    assert "planner ms / round (geometric mean)" in table and "[-" not in table
 
 
 def test_the_metrics_that_explain_tracking_sit_beside_the_tracked_count(data):

@@ -52,6 +52,26 @@ def test_study_tables(tiny_study):
     json.dumps(st.json_ready({"fig4": f4, "fig5": f5}), allow_nan=False)
 
 
+def _planner_rows(times):
+    return [{"robots": 4, "planner": m, "seed": t, "mean_tracked": 10.0 + t,
+             "mean_quality": 1.0, "mean_planned_objective": 2.0, "planner_seconds": sec}
+            for m, secs in times.items() for t, sec in enumerate(secs)]
+
+
+def test_planner_time_interval_stays_positive_with_one_slow_trial():
+    """Issue 25: random's planner-time interval went below 0 (the t interval of 3 times)."""
+    times = {"greedy": [0.05, 0.06, 0.05], "random": [0.001, 0.002, 0.5]}
+    rows = _planner_rows(times)
+    pl = st.planners_from_rows({"planners": rows}, methods=tuple(times), robots=(4,),
+                               trials=3, rounds=10)
+    rand = next(p for p in pl["points"] if p["planner"] == "random")["planner_ms_per_round"]
+    assert 0 < rand["low"] <= rand["geometric_mean"] <= rand["high"]
+    assert rand["mean"] == pytest.approx(1e3 * (0.001 + 0.002 + 0.5) / 3 / 10)
+    assert rand["interval"] == "t on log values" and rand["n"] == 3
+    assert st.summary([r for r in rows if r["planner"] == "random"], "planner_ms_per_round")[
+        "low"] < 0  # the arithmetic mean's t interval, as before
+
+
 def test_paired_differences_use_the_shared_seeds():
     a = [{"seed": s, "m": float(s)} for s in range(4)]
     b = [{"seed": s, "m": 0.5 * s} for s in range(1, 5)]

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import math
 import signal
 import sqlite3
 import subprocess
 import sys
 
 import pytest
+from hypothesis import given, strategies as st
 
 from mgc.errors import FormatError, InvalidArgumentError
 from mgc.sim import sweep as sw
@@ -103,6 +105,43 @@ def test_mean_ci():
     assert m == 2.0 and lo == pytest.approx(2 - 4.302653 / 3 ** 0.5, rel=1e-6)
     assert hi == pytest.approx(2 + 4.302653 / 3 ** 0.5, rel=1e-6)
     assert sw.mean_ci([5.0]) == (5.0, 5.0, 5.0)
+
+
+# Issue 25: the random planner's planner-time interval went below 0 (t interval of 3 times).
+@pytest.mark.parametrize("values", [[0.4], [0.4, 9.0], [0.2, 0.3, 40.0], [1e-6, 1e-6, 1e3],
+                                    [7.0, 7.0, 7.0], [3.3] * 20])
+def test_positive_ci_never_goes_below_zero(values):
+    g, lo, hi = sw.positive_ci(values)
+    assert 0 < lo <= g <= hi
+    assert min(values) <= g <= max(values)  # a geometric mean
+
+
+def test_positive_ci_is_the_t_interval_of_the_logs_and_exact_on_equal_values():
+    g, lo, hi = sw.positive_ci([1.0, 10.0, 100.0])
+    assert g == pytest.approx(10.0)
+    assert hi == pytest.approx(10 ** (1 + 4.302653 / 3 ** 0.5), rel=1e-6)
+    assert lo * hi == pytest.approx(g * g)  # symmetric on a log axis
+    assert sw.mean_ci([0.2, 0.3, 40.0])[1] < 0 < sw.positive_ci([0.2, 0.3, 40.0])[1]
+    assert sw.positive_ci([0.1] * 3) == (0.1, 0.1, 0.1)  # not exp(log(0.1))
+    assert sw.positive_ci([2.5]) == (2.5, 2.5, 2.5)
+    assert all(math.isnan(v) for v in sw.positive_ci([]))
+
+
+def test_positive_ci_with_a_zero_is_the_t_interval_cut_at_zero():
+    m, lo, hi = sw.positive_ci([0.0, 0.0, 3.0])
+    assert (m, lo) == (1.0, 0.0) and hi == sw.mean_ci([0.0, 0.0, 3.0])[2]
+
+
+@pytest.mark.parametrize("bad", [[-1.0, 2.0], [float("nan")], [1.0, float("inf")]])
+def test_positive_ci_refuses_negative_or_non_finite_values(bad):
+    with pytest.raises(InvalidArgumentError, match="values"):
+        sw.positive_ci(bad)
+
+
+@given(st.lists(st.floats(1e-9, 1e9), min_size=1, max_size=8))
+def test_positive_ci_of_positive_data_is_positive_and_contains_its_centre(values):
+    g, lo, hi = sw.positive_ci(values)
+    assert 0 < lo <= g <= hi
 
 
 def test_sweep_cli_table_and_json(tmp_path, capsys):
