@@ -61,7 +61,9 @@ __all__ = [
     "check_path",
     "color",
     "figure",
+    "add_caption",
     "figure_format",
+    "fit_text",
     "house_style",
     "legend",
     "marker",
@@ -220,11 +222,13 @@ def figure(path: str | os.PathLike[str] | None = None, *, width: str | float = "
     """A new figure in the house style: ``with figure(...) as (fig, axes): ...``.
 
     ``width`` is ``"column"``, ``"page"`` or inches; the height is ``height`` inches, or
-    ``aspect`` times the width of one column of axes, per row. ``title`` becomes the figure's title, ``caption`` a
-    line of small text under it. With ``path`` the figure is saved (:func:`save`) when the
+    ``aspect`` times the width of one column of axes, per row. ``title`` becomes the figure's
+    title, ``caption`` small text under the axes (:func:`add_caption`); both are broken into
+    lines that fit the figure's width (:func:`fit_text`), so every text lies inside the figure. With ``path`` the figure is saved (:func:`save`) when the
     block ends without an error. ``subplots`` go to :meth:`Figure.subplots` (``sharex``,
     ``squeeze``, ...). The house style applies to everything drawn inside the block.
     """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     if path is not None:
@@ -238,15 +242,75 @@ def figure(path: str | os.PathLike[str] | None = None, *, width: str | float = "
         h = check_positive("height", height)
     with house_style():
         fig = Figure(figsize=(w, h), layout="constrained")
+        FigureCanvasAgg(fig)  # a renderer to measure text with
         axes = fig.subplots(nrows, ncols, **subplots)
         if title:
-            fig.suptitle(title)
+            fit_text(fig, title, artist=fig.suptitle(title))
         yield fig, axes
         if caption:
-            fig.text(0.5, 0.0, caption, ha="center", va="top", fontsize=7, wrap=True,
-                     transform=fig.transFigure)
+            add_caption(fig, caption)
         if path is not None:
             save(fig, path, dpi=dpi)
+
+
+#: Font size of a caption (points), and the space kept around it (inches).
+CAPTION_SIZE = 7
+_CAPTION_PAD = 0.04
+
+
+def _words(text: str) -> list[str]:
+    """``text`` split at spaces, a mathtext span (``$...$``) kept in one piece."""
+    out: list[str] = []
+    for word in text.split(" "):
+        if out and out[-1].replace(r"\$", "").count("$") % 2:
+            out[-1] += " " + word
+        else:
+            out.append(word)
+    return [w for w in out if w]
+
+
+def fit_text(fig: Any, text: str, *, artist: Any = None, width: float | None = None,
+             **props: Any) -> str:
+    """``text`` broken into lines (at spaces, never inside ``$...$``) that each fit in
+    ``width`` inches (default: the figure's width less a margin) when drawn with ``props``
+    (or as ``artist`` draws it, which then gets the lines). Matplotlib's own ``wrap=True``
+    wraps at draw time against the figure's box, so the tight box of ``savefig`` and the
+    wrapped lines disagree and a caption came out cut at the left (issue 25)."""
+    renderer = fig.canvas.get_renderer()
+    probe = artist if artist is not None else fig.text(0, 0, "", **props)
+    limit = (width if width is not None else fig.get_figwidth() - 2 * _CAPTION_PAD) * fig.dpi
+    lines: list[str] = []
+    for paragraph in text.split("\n"):
+        line = ""
+        for word in _words(paragraph):
+            trial = f"{line} {word}" if line else word
+            probe.set_text(trial)
+            if line and probe.get_window_extent(renderer).width > limit:
+                lines.append(line)
+                line = word
+            else:
+                line = trial
+        lines.append(line)
+    wrapped = "\n".join(lines)
+    if artist is None:
+        probe.remove()
+    else:
+        artist.set_text(wrapped)
+    return wrapped
+
+
+def add_caption(fig: Any, caption: str) -> Any:
+    """Put ``caption`` under the axes, inside the figure: the figure grows by the caption's
+    height and the constrained layout keeps that strip free, so every text drawn lies within
+    the figure's box (a saved figure needs no cropping to show it whole). Returns the text."""
+    text = fig.text(0.5, 0.0, "", ha="center", va="bottom", fontsize=CAPTION_SIZE)
+    fit_text(fig, caption, artist=text)
+    strip = text.get_window_extent(fig.canvas.get_renderer()).height / fig.dpi + 2 * _CAPTION_PAD
+    height = fig.get_figheight() + strip
+    fig.set_figheight(height)
+    text.set_y(_CAPTION_PAD / height)
+    fig.get_layout_engine().set(rect=(0.0, strip / height, 1.0, 1.0 - strip / height))
+    return text
 
 
 def save(fig: Any, path: str | os.PathLike[str], *, dpi: float | None = None) -> Path:

@@ -7,6 +7,8 @@ import pytest
 from mgc import plotting
 from mgc.errors import InvalidArgumentError
 
+from .report import _figures
+
 
 @pytest.mark.parametrize("name, magic", [("f.png", b"\x89PNG"), ("f.pdf", b"%PDF"),
                                          ("f.svg", b"<?xml"), ("f.eps", b"%!PS")])
@@ -85,3 +87,37 @@ def test_a_figure_too_large_to_draw_is_refused_before_drawing(tmp_path):
     with pytest.raises(InvalidArgumentError, match="pixels"):
         plotting.save(fig, tmp_path / "wide.png", dpi=1200)
     assert not (tmp_path / "wide.png").exists()
+
+
+LONG = ("A caption long enough to need three lines at the width of one column, with a formula "
+        r"$d_{23} - z_{\min}/\alpha$ that must stay in one piece, and more words after it so "
+        "that it wraps again.")
+
+
+@pytest.mark.parametrize("width", ["column", "page"])
+def test_titles_and_captions_are_broken_to_fit_inside_the_figure(tmp_path, width, monkeypatch):
+    """Issue 25: a caption drawn with matplotlib's wrap=True under the axes came out cut at
+    the left of the saved figure, and a long title ran past both edges."""
+    figs = _figures.capture(monkeypatch)
+    title = "A title far too long to fit on one line at the width of a single column of a page"
+    with plotting.figure(tmp_path / "f.png", width=width, title=title, caption=LONG) as (fig, ax):
+        ax.plot([0, 1], [0, 1])
+        plotting.axis_labels(ax, "time (s)", "distance (m)")
+    (saved,) = figs
+    assert _figures.texts_outside(saved) == []
+    caption = saved.texts[-1].get_text()
+    assert caption.replace("\n", " ") == LONG
+    assert all(line.count("$") % 2 == 0 for line in caption.split("\n"))  # mathtext whole
+    assert (caption.count("\n") >= 2) == (width == "column")
+    assert "\n" in saved.get_suptitle() or width == "page"
+    # the axes stay above the caption
+    saved.canvas.draw()
+    r = saved.canvas.get_renderer()
+    assert ax.get_tightbbox(r).y0 > saved.texts[-1].get_window_extent(r).y1
+
+
+def test_fit_text_keeps_short_text_and_given_line_breaks():
+    with plotting.figure() as (fig, _):
+        assert plotting.fit_text(fig, "short") == "short"
+        assert plotting.fit_text(fig, "two\nlines") == "two\nlines"
+        assert plotting.fit_text(fig, "a b c d", width=0.01) == "a\nb\nc\nd"

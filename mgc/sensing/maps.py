@@ -123,7 +123,7 @@ def plot_uncertainty_map(smap: SensingMap, path: str | Path, *, dpi: float | Non
     plotting.check_path(path, dpi=dpi)
     data = np.ma.masked_where(~smap.in_view, smap.area)
     u, p, cam = smap.uncertainty, smap.pose, smap.camera
-    title = (f"{'Maximum' if smap.statistic == 'max' else 'Nominal'} uncertainty-region area, "
+    title = (f"{'Maximum' if smap.statistic == 'max' else 'Nominal'} uncertainty-region area\n"
              f"camera at [{p.x:g}, {p.y:g}, {p.z:g}] m")
     caption = (f"±{u.pixels:g} px, ±{100 * u.x:g} cm, ±{math.degrees(u.yaw):.1f}° yaw, "
                f"±{math.degrees(u.roll):.2f}° roll and pitch; {cam.width_px}x{cam.height_px} "

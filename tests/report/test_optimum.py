@@ -138,7 +138,7 @@ def test_greedy_ecdf_gives_every_set_its_own_colour_and_one_legend(tmp_path, mon
     a = fig.axes[0]
     colours = [line.get_color() for line in a.get_lines() if not line.get_label().startswith("_")]
     assert len(colours) == 12 and len(set(colours)) == 12
-    caption = " ".join(t.get_text() for t in fig.texts)
+    caption = _figures.figure_text(fig)
     assert "zoom" not in caption and "only the instances where greedy is not optimal" in caption
     legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
     assert len(legends) == 1 and len(legends[0].get_texts()) == 12

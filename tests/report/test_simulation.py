@@ -139,7 +139,7 @@ def test_fig4_titles_say_what_the_axes_show(tmp_path, monkeypatch):
     assert "tracked" in a.get_title() and "tracked" in a.get_ylabel()
     assert "in view" not in a.get_title()
     assert "total" in b.get_title() and "total" in b.get_ylabel()
-    assert "the sum" in " ".join(t.get_text() for t in fig.texts)
+    assert "the sum" in _figures.figure_text(fig)
 
 
 def test_the_planner_time_bars_stay_above_zero(tmp_path, monkeypatch):
@@ -158,7 +158,7 @@ def test_the_planner_time_bars_stay_above_zero(tmp_path, monkeypatch):
     b = fig.axes[1]
     ends = np.concatenate([seg[:, 1] for coll in b.collections for seg in coll.get_segments()])
     assert len(ends) and ends.min() > 0
-    assert "t interval of log time" in " ".join(t.get_text() for t in fig.texts)
+    assert "t interval of log time" in _figures.figure_text(fig)
     table = "\n".join(R._planner_tables(pl, None))
     assert "planner ms / round (geometric mean)" in table and "[-" not in table
 

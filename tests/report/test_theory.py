@@ -116,7 +116,7 @@ def test_the_construction_caption_is_one_formula_per_quantity(tmp_path, monkeypa
     inst = construct(0.5, 1.0, k=5)
     T.plot_construction(inst, tmp_path / "k.png")
     (fig,) = figs
-    caption = next(t.get_text() for t in fig.texts if "Arrow" in t.get_text())
+    caption = " ".join(next(t.get_text() for t in fig.texts if "Arrow" in t.get_text()).split())
     segments = re.findall(r"\$([^$]*)\$", caption)
     assert segments and all(not re.search(r"[-+=]\s*$", m) and not re.match(r"\s*[-+=]", m)
                             for m in segments), segments

@@ -10,6 +10,8 @@ import pytest
 from mgc.errors import InvalidArgumentError
 from mgc.sensing import (Camera, Pose, Uncertainty, plot_uncertainty_map, uncertainty_map)
 
+from ..report import _figures
+
 
 def test_map_grows_away_from_the_nadir_and_max_bounds_nominal():
     m = uncertainty_map(grid=9)
@@ -67,3 +69,14 @@ def test_a_symmetric_setup_gives_a_symmetric_map(grid):
     assert np.array_equal(m.in_view, m.in_view[:, ::-1])
     assert m.in_view[0].any() and m.in_view[:, 0].any()  # the edge cells are drawn too
     np.testing.assert_allclose(m.area, m.area[::-1, ::-1], rtol=1e-6, atol=0)
+
+
+def test_the_fig1c_texts_lie_inside_the_figure(tmp_path, monkeypatch):
+    """Issue 25: the Fig. 1(c) caption came out cut at the left (matplotlib's wrap=True and
+    the saved figure's tight box disagreed); its title ran past both edges."""
+    figs = _figures.capture(monkeypatch)
+    plot_uncertainty_map(uncertainty_map(grid=5), tmp_path / "map.png")
+    (fig,) = figs
+    assert _figures.texts_outside(fig) == []
+    caption = fig.texts[-1].get_text()
+    assert "Fig. 1(c)" in caption.replace("\n", " ") and caption.count("\n") >= 1
