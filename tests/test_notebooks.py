@@ -1,7 +1,10 @@
-"""The notebooks: each opens with the question it answers, is committed with its outputs (figures
-a reader sees without running it) under 1 MB, and runs end to end through a real Jupyter kernel
-(nbclient with ipykernel) in its quick mode (``MGC_NOTEBOOK_QUICK=1``), failing on any cell
-error and writing nothing into the folder it runs in."""
+"""The notebooks: each opens with the question it answers and ends with its written answer, every
+clause of which a code cell just before checks with assertions on the run's own numbers (issue
+25: the answer must not state numbers a run could contradict); each is committed with its
+outputs (figures a reader sees without running it) under 1 MB, and runs end to end through a
+real Jupyter kernel (nbclient with ipykernel) in its quick mode (``MGC_NOTEBOOK_QUICK=1``),
+failing on any cell error -- a failed check is one -- and writing nothing into the folder it
+runs in."""
 
 from __future__ import annotations
 
@@ -39,6 +42,17 @@ def test_notebook_is_committed_with_its_outputs(path):
     assert any("image/png" in o.get("data", {}) for o in outputs), "a figure a reader sees"
     assert any("full mode" in o.get("text", "") for o in outputs), "saved from a full run"
     assert "plt.subplots" not in "".join(c.source for c in code), "figures go through mgc.plotting"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebook_ends_with_an_answer_its_last_code_cell_checks(path):
+    nb = nbformat.read(path, as_version=4)
+    last = nb.cells[-1]
+    assert last.cell_type == "markdown" and last.source.startswith("**Answer**")
+    check = [c for c in nb.cells if c.cell_type == "code"][-1]
+    assert "assert all(checks.values())" in check.source
+    printed = "".join(o.get("text", "") for o in check.outputs)
+    assert "held:" in printed and "FAILED" not in printed  # the saved full run held them all
 
 
 @pytest.mark.slow
