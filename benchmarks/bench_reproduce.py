@@ -12,6 +12,7 @@ Usage: ``python benchmarks/bench_reproduce.py [--full] [--workers N]``.
 
 from __future__ import annotations
 
+import argparse
 import os
 import re
 import subprocess
@@ -49,8 +50,12 @@ def _run(out: Path, full: bool, workers: str | None) -> dict:
 
 
 def main(argv: list[str]) -> None:
-    full = "--full" in argv
-    workers = argv[argv.index("--workers") + 1] if "--workers" in argv else None
+    # argparse: --help prints the usage (it used to run the whole job), bad input exits 2
+    ap = argparse.ArgumentParser(prog="bench_reproduce.py", description=__doc__.split("\n")[0])
+    ap.add_argument("--full", action="store_true", help="the full presets instead of --quick")
+    ap.add_argument("--workers", metavar="N", help="passed on to mgc reproduce")
+    args = ap.parse_args(argv)
+    full, workers = args.full, args.workers
     with tempfile.TemporaryDirectory(prefix="mgc-reproduce-") as tmp:
         first = _run(Path(tmp) / "report", full, workers)
         again = _run(Path(tmp) / "report", full, workers)
