@@ -30,26 +30,13 @@ import os
 import pickle
 import select
 import signal
-import sys
 import time
 
+from mgc._process import die_with_parent
 from mgc.solvers._messages import HEADER as _HEADER, write_message
 
 #: Seconds between checks for killed children still to reap.
 REAP_POLL = 0.02
-
-def _die_with_parent() -> None:  # pragma: no cover - runs in the server and its children
-    """End this process when its parent does (Linux), and at once if it already has."""
-    ppid = os.getppid()
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL), 0, 0, 0)
-        except (OSError, AttributeError):
-            pass
-    if os.getppid() != ppid or ppid == 1:
-        os._exit(1)
 
 
 def _read_exact(fd: int, size: int) -> bytes | None:
@@ -139,7 +126,7 @@ def main() -> int:  # pragma: no cover - runs in the server process
                     os.close(r)
                     os.close(0)
                     os.close(answers.fileno())
-                    _die_with_parent()
+                    die_with_parent(watchdog=False)  # PR_SET_PDEATHSIG: the child ends with the server
                     try:
                         if request[4]:
                             os.nice(request[4])
