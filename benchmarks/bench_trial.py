@@ -12,8 +12,10 @@ intervals against greedy and ilp, planner time per round, the claims) and the fi
 seeds 1000-1019, ``trial_heldout.*``).
 
 Usage: ``python benchmarks/bench_trial.py [--trials N] [--workers W] [--scale | --heldout]
-[--points P1,P2] [--first-seed S] [--time-limit T] [--out NAME]`` (``--points`` keeps the
-named points and the references, e.g. for a costing run; ``--first-seed`` runs trial t on
+[--points P1,P2] [--lookahead M1,M2] [--first-seed S] [--time-limit T] [--out NAME]``
+(``--points`` keeps the named points and the references, e.g. for a costing run;
+``--lookahead`` sets the methods planned over two rounds (the full preset's: greedy), so that
+e.g. ``--lookahead ilp --points 'ilp quality none h2'`` times ilp over two rounds; ``--first-seed`` runs trial t on
 seed S + t; ``--time-limit`` limits every planner but greedy over one round, ilp included,
 to T s a round; ``--out`` writes ``benchmarks/results/NAME.*`` instead).
 """
@@ -43,8 +45,8 @@ PRESETS = {"paper": ("full", "trial_paper", "the paper setting"),
 
 
 def main(trials: int | None, workers: int, which: str, keep: list[str] | None,
-         first: int | None, argv: str, limit: float | None = None, out: str | None = None
-         ) -> None:
+         first: int | None, argv: str, limit: float | None = None, out: str | None = None,
+         lookahead: list[str] | None = None) -> None:
     t0 = time.perf_counter()
     load_before = os.getloadavg()
     base, name, setting = PRESETS[which]
@@ -58,6 +60,8 @@ def main(trials: int | None, workers: int, which: str, keep: list[str] | None,
         over["first_seed"] = first
     if limit is not None:
         over["time_limit"] = limit
+    if lookahead:
+        over["lookahead_planners"] = lookahead
     preset = T.STUDY.preset(base, over)
     plan = T.STUDY.plan(preset)
     RESULTS.mkdir(parents=True, exist_ok=True)
@@ -96,6 +100,8 @@ if __name__ == "__main__":
     which.add_argument("--heldout", action="store_true")
     ap.add_argument("--points", default=None,
                     help="comma-separated point labels to keep, e.g. 'ilp mix grid h1'")
+    ap.add_argument("--lookahead", default=None,
+                    help="comma-separated methods planned over two rounds, e.g. 'greedy,ilp'")
     ap.add_argument("--first-seed", type=int, default=None)
     ap.add_argument("--time-limit", type=float, default=None)
     ap.add_argument("--out", default=None, help="the results' name (default by preset)")
@@ -106,7 +112,8 @@ if __name__ == "__main__":
     try:
         main(a.trials, a.workers, "scale" if a.scale else "heldout" if a.heldout else "paper",
              [p.strip() for p in a.points.split(",")] if a.points else None, a.first_seed,
-             shlex.join(sys.argv[1:]), a.time_limit, a.out)
+             shlex.join(sys.argv[1:]), a.time_limit, a.out,
+             [m.strip() for m in a.lookahead.split(",")] if a.lookahead else None)
     except InvalidArgumentError as e:
         print(f"bench_trial.py: {e}", file=sys.stderr)
         sys.exit(2)

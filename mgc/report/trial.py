@@ -443,7 +443,7 @@ class TrialStudy(Study):
 
     key = "trial"
     title = "Planning for the trial (beliefs, objectives, lookahead)"
-    presets = {"quick": QUICK, "full": FULL}
+    presets = {"quick": QUICK, "full": FULL, "scale": SCALE, "heldout": HELDOUT}
     figures = FIGURES
     tables = TABLES
 

@@ -41,12 +41,35 @@ paper's "stay" remains a choice. The method's guarantee and bound are then over 
 sequences kept. The number of sequences, ``k min(m^h, beam m)``, is checked before any work
 (:func:`check_sequences`).
 
+The round's budget
+------------------
+``time_limit`` (seconds, default None: none) is the round's whole planning budget: growing the
+tree, building the horizon's instance *and* the method's solve. The build is timed and the
+method is given only what it left, ``time_limit - build_seconds`` (its own ``time_limit``;
+``ilp`` then returns its incumbent with its proven bound). When the build left less than
+:data:`MIN_SOLVE_SECONDS`, or the method returned no assignment within its limit, the horizon
+is planned by ``greedy`` instead, on the same horizon instance (a few milliseconds at the
+paper's setting; objective >= OPT_h / 2 with its own bound, so the gap is still known) and
+the round records why (``fallback``). The planning time is then the budget plus greedy's and
+the method's overrun of its own limit, if any: the budget bounds the build and the solve
+that the planner controls, it does not pre-empt a running method. A method that takes no
+time limit (greedy) gets the limit and ignores it. The budget is checked on construction
+(None or a finite number of seconds > 0; else :class:`~mgc.errors.InvalidArgumentError`).
+A round's plan depends on the clock only where the budget binds (a fallback, or the method
+stopped at its limit: ``horizon_status`` ``"feasible"``); with a budget that does not bind,
+the plan is the one without a budget, and the planner never touches the targets' random
+stream (common random numbers).
+
 The plan's ``objective`` is the first round's value on the round's own instance (the number
 every planner records), its ``bound`` the round instance's dual bound B(w) at the plan's
 coverage (:func:`mgc.dual_bound`: a proven upper bound on the round's optimum), its status
 ``"approximate"`` (a plan for the horizon, not for the round); ``stats`` holds the horizon:
 ``horizon``, ``sequences``, ``horizon_objective``, ``horizon_bound``, ``horizon_gap``,
-``horizon_status``, ``horizon_method_seconds`` and ``build_seconds``.
+``horizon_status``, ``horizon_method`` (the method that planned it: the planner's, or
+``greedy`` on a fallback), ``horizon_method_seconds``, ``build_seconds``, ``budget`` (the
+round's ``time_limit``), ``solver_time_limit`` (what the method was given: ``budget -
+build_seconds``, None without a budget or on a fallback before the solve) and ``fallback``
+(None, or why greedy planned the horizon).
 
 Reference: the round's MGC problem is that of Tokekar, Isler and Franchi, IROS 2014,
 doi:10.1109/IROS.2014.6942986, Section V; receding-horizon control, e.g. Mayne et al.,
@@ -72,11 +95,22 @@ from mgc.sim.robots import Candidates, RobotState, candidates
 from mgc.validation import check_float, check_int
 
 __all__ = ["LookaheadPlanner", "SequenceTree", "grow_tree", "horizon_instance",
-           "check_sequences", "MAX_SEQUENCES", "solver_planner"]
+           "check_sequences", "MAX_SEQUENCES", "MIN_SOLVE_SECONDS", "FALLBACK_METHOD",
+           "solver_planner"]
 
 #: The most candidate sequences (over all robots) a horizon may have: ``k m^h``, or
 #: ``k beam m`` with a beam (:func:`check_sequences`).
 MAX_SEQUENCES = 200_000
+
+#: The least time (s) the method is given of a round's budget: when the tree and the horizon's
+#: instance left less, the horizon is planned by :data:`FALLBACK_METHOD` instead (the round's
+#: budget, module docstring).
+MIN_SOLVE_SECONDS = 0.01
+
+#: The method that plans the horizon when the budget is spent before the solve, or the
+#: method gave no assignment within what was left: Algorithm 1 (objective >= OPT_h / 2, with
+#: a proven bound), milliseconds on the horizon's instance.
+FALLBACK_METHOD = "greedy"
 
 
 def check_sequences(robots: int, m: int, horizon: int, beam: int | None) -> int:
@@ -234,7 +268,8 @@ def _level_instance(now: Round, nodes: Candidates, positions: np.ndarray, weight
 class LookaheadPlanner(Planner):
     """Plan ``horizon`` rounds with the :func:`mgc.solve` method ``method``, fly the first
     (module docstring). ``discount`` (0, 1] weighs round ``r`` by ``discount^r``; ``beam``
-    prunes the sequences; ``time_limit`` is the method's per round."""
+    prunes the sequences; ``time_limit`` is the round's planning budget, the build included
+    (the method gets what the build left; module docstring, "The round's budget")."""
 
     def __init__(self, method: str = "greedy", *, horizon: int = 2, discount: float = 1.0,
                  beam: int | None = None, time_limit: float | None = None,
@@ -284,12 +319,7 @@ class LookaheadPlanner(Planner):
         insts += [level(r, tree.levels[r]) for r in range(len(insts), h)]
         inst = horizon_instance(tree, insts)
         build = time.perf_counter() - t0
-        sv = self.solver
-        res = sv._solve(inst, method=sv.name, time_limit=sv.time_limit, rng=now.rng,
-                        **sv.options)
-        if res.assignment is None:
-            raise InvalidArgumentError("planner", self.name, "gave no assignment for the "
-                                       f"horizon (status {res.status})")
+        res, limit, fallback = self._solve_horizon(inst, build, now.rng)
         leaves = tree.sequences.offsets[:-1] + np.asarray(res.assignment, dtype=np.int64)
         a = tree.first(leaves) - now.candidates.offsets[:-1]
         seconds = time.perf_counter() - t0
@@ -302,9 +332,37 @@ class LookaheadPlanner(Planner):
                  "horizon_objective": float(res.objective), "horizon_bound": hb,
                  "horizon_gap": None if hb is None else float(res.gap),
                  "horizon_status": str(res.status),
-                 "horizon_method_seconds": float(res.seconds), "build_seconds": build}
+                 "horizon_method": self.name if fallback is None else FALLBACK_METHOD,
+                 "horizon_method_seconds": float(res.seconds), "build_seconds": build,
+                 "budget": self.solver.time_limit, "solver_time_limit": limit,
+                 "fallback": fallback}
+        how = self.name if fallback is None else f"{FALLBACK_METHOD} ({fallback})"
         return Plan(a, value, bound, "approximate", seconds,
-                    f"{self.name} over {h} rounds: {res.message}", stats)
+                    f"{how} over {h} rounds: {res.message}", stats)
+
+    def _solve_horizon(self, inst: Instance, build: float, rng: np.random.Generator
+                       ) -> tuple[Any, float | None, str | None]:
+        """The method's result on the horizon's instance within what the build left of the
+        round's budget, the limit it was given, and why greedy planned instead (None: it
+        did not; module docstring, "The round's budget")."""
+        sv = self.solver
+        budget = sv.time_limit
+        limit = None if budget is None else budget - build
+        if limit is not None and limit < MIN_SOLVE_SECONDS:
+            fallback = (f"the build took {build:.3f} s of the {budget:g} s budget, "
+                        f"leaving less than {MIN_SOLVE_SECONDS:g} s to solve")
+            return self._fallback(inst, rng), None, fallback
+        res = sv._solve(inst, method=sv.name, time_limit=limit, rng=rng, **sv.options)
+        if res.assignment is not None:
+            return res, limit, None
+        if limit is None:
+            raise InvalidArgumentError("planner", self.name, "gave no assignment for the "
+                                       f"horizon (status {res.status})")
+        return (self._fallback(inst, rng), limit,
+                f"{self.name} gave no assignment within {limit:.3f} s (status {res.status})")
+
+    def _fallback(self, inst: Instance, rng: np.random.Generator) -> Any:
+        return self.solver._solve(inst, method=FALLBACK_METHOD, rng=rng)
 
     def describe(self) -> dict:
         return {**self.solver.describe(), "horizon": self.horizon, "discount": self.discount,

@@ -135,6 +135,15 @@ def test_first_seed_shifts_every_point_to_the_same_fresh_seeds():
     assert T.first_seed(T.QUICK) == 0 and T.first_seed(T.HELDOUT) == 1000
 
 
+def test_every_preset_is_selectable_by_name():
+    for name, preset in (("quick", T.QUICK), ("full", T.FULL), ("scale", T.SCALE),
+                         ("heldout", T.HELDOUT)):
+        assert T.STUDY.preset(name) == preset
+    assert T.STUDY.preset("heldout", {"trials": 2})["first_seed"] == 1000
+    with pytest.raises(InvalidArgumentError, match="heldout"):  # the error lists them
+        T.STUDY.preset("held-out")
+
+
 @pytest.mark.parametrize("bad", [-1, 1.5, "3", True, None])
 def test_a_bad_first_seed_is_a_clear_error(bad):
     with pytest.raises(InvalidArgumentError, match="first_seed"):

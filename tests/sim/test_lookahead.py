@@ -3,7 +3,10 @@ h = 1 is the method itself, the bound holds, and sizes are checked before work (
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
+import math
+import time
 
 import numpy as np
 import pytest
@@ -12,8 +15,9 @@ import mgc
 from mgc.errors import InvalidArgumentError
 from mgc.objective import evaluate
 from mgc.sim import Simulation, SimulationConfig, simulate
-from mgc.sim.lookahead import (LookaheadPlanner, check_sequences, grow_tree, horizon_instance,
-                               solver_planner)
+from mgc.sim import lookahead
+from mgc.sim.lookahead import (MIN_SOLVE_SECONDS, LookaheadPlanner, check_sequences, grow_tree,
+                               horizon_instance, solver_planner)
 from mgc.sim.planners import Planner, SolverPlanner
 
 
@@ -45,7 +49,9 @@ def a_round():
 
 def _strip(doc):
     doc = {**doc, "summary": {k: v for k, v in doc["summary"].items() if "seconds" not in k}}
-    doc["rounds"] = [{k: ({a: b for a, b in v.items() if "seconds" not in a}
+    # the method's limit is the budget less the build's seconds: a timing too
+    doc["rounds"] = [{k: ({a: b for a, b in v.items()
+                           if "seconds" not in a and a != "solver_time_limit"}
                           if k == "planner_stats" else v)
                       for k, v in r.items() if "seconds" not in k} for r in doc["rounds"]]
     return doc
@@ -183,3 +189,109 @@ def test_itertools_brute_force_agrees_on_a_tiny_tree(a_round):
                 for r in range(2))
         best = max(best, v)
     assert plan.stats["horizon_objective"] == pytest.approx(best, rel=1e-9)
+
+
+def _spy(planner, monkeypatch):
+    """Record every (method, time_limit) the planner's solver is called with."""
+    calls = []
+    real = planner.solver._solve
+
+    def solve(inst, *, method, time_limit=None, **kw):
+        calls.append((method, time_limit))
+        return real(inst, method=method, time_limit=time_limit, **kw)
+
+    monkeypatch.setattr(planner.solver, "_solve", solve)
+    return calls
+
+
+def test_the_method_gets_what_the_build_left_of_the_budget(a_round, monkeypatch):
+    planner = LookaheadPlanner("ilp", horizon=2, time_limit=30.0)
+    calls = _spy(planner, monkeypatch)
+    plan = planner.plan_round(a_round)
+    st = plan.stats
+    assert calls == [("ilp", st["solver_time_limit"])]
+    assert st["solver_time_limit"] == 30.0 - st["build_seconds"]
+    assert 0 < st["solver_time_limit"] < 30.0 and st["budget"] == 30.0
+    assert st["fallback"] is None and st["horizon_method"] == "ilp"
+    assert st["horizon_status"] == "optimal" and st["horizon_gap"] == pytest.approx(0, abs=1e-9)
+    # without a budget the method has no limit, and the plan is the same (ilp's optimum)
+    free = LookaheadPlanner("ilp", horizon=2)
+    free_calls = _spy(free, monkeypatch)
+    same = free.plan_round(a_round)
+    assert free_calls == [("ilp", None)] and same.stats["solver_time_limit"] is None
+    assert same.stats["budget"] is None
+    assert np.array_equal(same.assignment, plan.assignment)
+
+
+def test_a_build_that_spends_the_budget_falls_back_to_greedy(a_round, monkeypatch):
+    """The build made slower than the budget (a sleep: at least that long): no limit <= 0
+    reaches the method; greedy plans the horizon, its gap known, the round says why."""
+    real = lookahead.horizon_instance
+
+    def slow(tree, levels):
+        time.sleep(0.05)
+        return real(tree, levels)
+
+    monkeypatch.setattr(lookahead, "horizon_instance", slow)
+    budget = 0.05 + MIN_SOLVE_SECONDS / 2
+    planner = LookaheadPlanner("ilp", horizon=2, time_limit=budget)
+    calls = _spy(planner, monkeypatch)
+    plan = planner.plan_round(a_round)
+    st = plan.stats
+    assert st["build_seconds"] >= 0.05 > budget - MIN_SOLVE_SECONDS
+    assert calls == [("greedy", None)]  # ilp never asked with what was left
+    assert st["fallback"] and "budget" in st["fallback"] and st["horizon_method"] == "greedy"
+    assert st["solver_time_limit"] is None and st["budget"] == budget
+    assert st["horizon_bound"] >= st["horizon_objective"] - 1e-12
+    assert st["horizon_gap"] is not None and 0 <= st["horizon_gap"] <= 0.5 + 1e-12
+    assert plan.message.startswith("greedy (")
+    # the plan is greedy's over the horizon, bit for bit
+    greedy = LookaheadPlanner("greedy", horizon=2).plan_round(a_round)
+    assert np.array_equal(plan.assignment, greedy.assignment)
+    assert st["horizon_objective"] == greedy.stats["horizon_objective"]
+    # a budget below the least solve falls back whatever the build took (no sleep needed)
+    monkeypatch.setattr(lookahead, "horizon_instance", real)
+    tiny = LookaheadPlanner("ilp", horizon=2, time_limit=MIN_SOLVE_SECONDS / 2)
+    assert tiny.plan_round(a_round).stats["horizon_method"] == "greedy"
+
+
+def test_no_assignment_within_the_limit_falls_back_to_greedy(a_round, monkeypatch):
+    planner = LookaheadPlanner("ilp", horizon=2, time_limit=30.0)
+    real = planner.solver._solve
+
+    def none_from_ilp(inst, *, method, **kw):
+        res = real(inst, method=method, **kw)
+        return dataclasses.replace(res, assignment=None) if method == "ilp" else res
+
+    monkeypatch.setattr(planner.solver, "_solve", none_from_ilp)
+    st = planner.plan_round(a_round).stats
+    assert st["horizon_method"] == "greedy" and "no assignment" in st["fallback"]
+    assert 0 < st["solver_time_limit"] < 30.0
+    # without a budget no limit can be blamed: the error stands
+    free = LookaheadPlanner("ilp", horizon=2)
+    monkeypatch.setattr(free.solver, "_solve", none_from_ilp)
+    with pytest.raises(InvalidArgumentError, match="no assignment"):
+        free.plan_round(a_round)
+
+
+def test_a_budgeted_lookahead_is_deterministic_with_common_random_numbers():
+    base = dict(robots=2, targets=10, rounds=2, seed=3, planner="ilp", horizon=2,
+                time_limit=60.0)
+    a, b = simulate(**base).to_dict(), simulate(**base).to_dict()
+    assert _strip(a) == _strip(b)
+    st = [r["planner_stats"] for r in a["rounds"]]
+    assert all(s["fallback"] is None and s["budget"] == 60.0 for s in st)
+    unlimited = {k: v for k, v in base.items() if k != "time_limit"}
+    c = simulate(**unlimited).to_dict()
+    assert [r["tracked"] for r in a["rounds"]] == [r["tracked"] for r in c["rounds"]]
+    plain = Simulation(SimulationConfig.from_dict({**base, "horizon": 1})).run(record_paths=True)
+    ahead = Simulation(SimulationConfig.from_dict(base)).run(record_paths=True)
+    assert np.array_equal(plain.target_paths, ahead.target_paths)
+
+
+@pytest.mark.parametrize("bad", [0, 0.0, -1.0, math.nan, math.inf, True, "1"])
+def test_a_bad_budget_is_refused(bad):
+    with pytest.raises(InvalidArgumentError, match="time_limit"):
+        LookaheadPlanner("ilp", horizon=2, time_limit=bad)
+    with pytest.raises(InvalidArgumentError, match="time_limit"):
+        SimulationConfig.from_dict({"planner": "ilp", "horizon": 2, "time_limit": bad})
