@@ -73,7 +73,11 @@ QUICK: dict[str, Any] = {
 }
 #: The paper's setting. ilp over two rounds is left out: one trial of it cost 34-86 s of
 #: planning (up to 2.5 s in a round, over the round's 2 s, at load 12-18), against 14-25 s
-#: for greedy over two rounds (benchmarks/results/trial_paper.md, the costing run).
+#: for greedy over two rounds (benchmarks/results/trial_paper.md, the costing run). At load
+#: 2-3, with the lookahead's 1 s budget covering its build (:mod:`mgc.sim.lookahead`), it
+#: planned 104-196 ms a round on average, at most 0.5-1.3 s, no round over 2 s, over 3
+#: trials (``bench_trial.py --lookahead ilp --points 'ilp quality none h2'``:
+#: benchmarks/results/trial_ilp_h2_before.md, trial_ilp_h2_after.md).
 FULL: dict[str, Any] = {
     **QUICK, "robots": 8, "targets": 50, "rounds": 50, "trials": 20,
     "objectives": ["quality", "coverage", "mix"], "lookahead_planners": ["greedy"],
