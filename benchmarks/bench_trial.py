@@ -36,6 +36,7 @@ from _common import RESULTS, write  # noqa: E402
 from mgc.errors import InvalidArgumentError  # noqa: E402
 from mgc.plotting import check_path  # noqa: E402
 from mgc.report import trial as T  # noqa: E402
+from mgc.sim.lookahead import solver_planner  # noqa: E402
 from mgc.studies import Store, run_jobs  # noqa: E402
 
 
@@ -61,6 +62,8 @@ def main(trials: int | None, workers: int, which: str, keep: list[str] | None,
     if limit is not None:
         over["time_limit"] = limit
     if lookahead:
+        for method in lookahead:  # a centralised mgc.solve method, before any trial runs
+            solver_planner(method, None, horizon=2)
         over["lookahead_planners"] = lookahead
     preset = T.STUDY.preset(base, over)
     plan = T.STUDY.plan(preset)
