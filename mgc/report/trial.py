@@ -14,8 +14,9 @@ objective, no belief, horizon 1) is a paired 95% interval over the trials
 points alone; the references are always among them. A preset's ``time_limit`` (seconds,
 default None: none) is the method's limit per round of every planner but greedy over one
 round, ``ilp`` included (its time-limited form: the incumbent with its proven bound, the
-status in each trial's ``planner_statuses``); ``lookahead_time_limit`` is that of the
-planners over two rounds.
+status in each trial's ``planner_statuses``); ``lookahead_time_limit`` is the round's
+whole planning budget of the planners over two rounds, their build included (the method gets
+what the build left: :mod:`mgc.sim.lookahead`, "The round's budget").
 
 Claims (all findings beyond the paper, each on its paired interval):
 
