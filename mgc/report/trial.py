@@ -14,8 +14,9 @@ objective, no belief, horizon 1) is a paired 95% interval over the trials
 points alone; the references are always among them. A preset's ``time_limit`` (seconds,
 default None: none) is the method's limit per round of every planner but greedy over one
 round, ``ilp`` included (its time-limited form: the incumbent with its proven bound, the
-status in each trial's ``planner_statuses``); ``lookahead_time_limit`` is that of the
-planners over two rounds.
+status in each trial's ``planner_statuses``); ``lookahead_time_limit`` is the round's
+whole planning budget of the planners over two rounds, their build included (the method gets
+what the build left: :mod:`mgc.sim.lookahead`, "The round's budget").
 
 Claims (all findings beyond the paper, each on its paired interval):
 
@@ -73,7 +74,11 @@ QUICK: dict[str, Any] = {
 }
 #: The paper's setting. ilp over two rounds is left out: one trial of it cost 34-86 s of
 #: planning (up to 2.5 s in a round, over the round's 2 s, at load 12-18), against 14-25 s
-#: for greedy over two rounds (benchmarks/results/trial_paper.md, the costing run).
+#: for greedy over two rounds (benchmarks/results/trial_paper.md, the costing run). At load
+#: 2-3, with the lookahead's 1 s budget covering its build (:mod:`mgc.sim.lookahead`), it
+#: planned 104-196 ms a round on average, at most 0.5-1.3 s, no round over 2 s, over 3
+#: trials (``bench_trial.py --lookahead ilp --points 'ilp quality none h2'``:
+#: benchmarks/results/trial_ilp_h2_before.md, trial_ilp_h2_after.md).
 FULL: dict[str, Any] = {
     **QUICK, "robots": 8, "targets": 50, "rounds": 50, "trials": 20,
     "objectives": ["quality", "coverage", "mix"], "lookahead_planners": ["greedy"],
@@ -443,7 +448,7 @@ class TrialStudy(Study):
 
     key = "trial"
     title = "Planning for the trial (beliefs, objectives, lookahead)"
-    presets = {"quick": QUICK, "full": FULL}
+    presets = {"quick": QUICK, "full": FULL, "scale": SCALE, "heldout": HELDOUT}
     figures = FIGURES
     tables = TABLES
 
