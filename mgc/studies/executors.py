@@ -164,6 +164,8 @@ class DaskExecutor(Executor):
     def __init__(self, client: Any, lost_after: float = LOST_AFTER) -> None:
         self.client = client
         self.lost_after = lost_after
+        # Kept now: once the client has given up reconnecting, ``client.scheduler`` is None.
+        self.address = str(getattr(getattr(client, "scheduler", None), "address", "unknown"))
         self._inner = client.get_executor(pure=False)
         self._futures: list[Future] = []
         self._down_since: float | None = None
@@ -188,7 +190,7 @@ class DaskExecutor(Executor):
         if self._down_since is None:
             self._down_since = now
         if status in ("closed", "closing", "failed") or now - self._down_since >= self.lost_after:
-            raise ClusterLost(f"lost the Dask scheduler {self.client.scheduler.address}: no "
+            raise ClusterLost(f"lost the Dask scheduler {self.address}: no "
                               f"connection for {now - self._down_since:.0f} s (client {status})")
 
     def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:

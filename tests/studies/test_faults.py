@@ -100,3 +100,22 @@ def test_an_unreachable_scheduler_fails_fast(capsys):
     assert code == 2 and time.monotonic() - t0 < 20
     err = capsys.readouterr().err
     assert "cannot connect to the Dask scheduler within 3 s" in err and err.count("\n") == 1
+
+
+def test_a_client_that_gave_up_still_names_its_scheduler():
+    """The lost-scheduler check ran after Dask's client had given up reconnecting and set
+    ``client.scheduler`` to None: the message's ``client.scheduler.address`` raised an
+    AttributeError instead of ClusterLost (seen once in CI). The address is kept from the
+    start."""
+    from types import SimpleNamespace
+
+    from mgc.studies.executors import DaskExecutor
+
+    client = SimpleNamespace(status="running", scheduler_comm=SimpleNamespace(comm=None),
+                             scheduler=SimpleNamespace(address="tcp://10.0.0.1:8786"),
+                             get_executor=lambda pure: None)
+    executor = DaskExecutor(client, lost_after=0.0)
+    executor.check()  # connected: nothing to say
+    client.status, client.scheduler = "closed", None
+    with pytest.raises(ClusterLost, match=r"lost the Dask scheduler tcp://10\.0\.0\.1:8786"):
+        executor.check()
