@@ -38,7 +38,7 @@ autodoc_default_options = {"members": True, "show-inheritance": True}
 # Annotations in the signature: numpydoc already writes each docstring's "Parameters" list
 # (with the types the docstring states); "description" added a second "Parameters" list of
 # the annotations under it, and each of its types was a reference Sphinx resolved by a
-# search over every object (a tenth of the build's time).
+# search over every object (a build's CPU time 44.4 s -> 42.8 s in one comparison).
 autodoc_typehints = "signature"
 # Annotations printed with their module: ``Objective`` is a class of mgc.search.objective and
 # of mgc.sim.objectives, and a short name would be a reference with two targets.

@@ -55,6 +55,6 @@ SECONDS = 1e-9
 HIGHS_TIGHT_FEASIBILITY = 1e-9
 
 #: A quotient within this below an integer counts as that integer when it is rounded up
-#: (``ceil(x - INTEGER_ROUNDING)``: 10.0 / 0.1 is 100.00000000000001 in floats, and a grid
-#: of 101 cells for a 10 m world of 0.1 m cells would be one cell too many).
+#: (``ceil(x - INTEGER_ROUNDING)``: 2.1 / 0.3 is 7.000000000000001 in floats, and a grid
+#: of 8 cells for a 2.1 m world of 0.3 m cells would be one cell too many).
 INTEGER_ROUNDING = 1e-9

@@ -54,19 +54,20 @@ def _restore_signal_handlers():
             signal.signal(sig, handler)
 
 
-#: The longest single tests (seconds on a quiet 2-core machine, issue 19's measurements):
-#: started first, so that no worker is left running one of them after the other has finished.
-LONGEST = ("tests/test_readme.py::test_main_job_runs_from_the_clone",  # ~64 s, 2 processes
-           "tests/test_docs_site.py::test_sphinx_builds_the_site")      # ~54 s
+#: The longest single tests (150 s and 95 s in a clean-clone run at load ~2.5): started
+#: first, so that no worker is left running one of them after the other has finished.
+LONGEST = ("tests/test_readme.py::test_main_job_runs_from_the_clone",  # its own 2 workers
+           "tests/test_docs_site.py::test_sphinx_builds_the_site")
 
 
 @pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(config, items):
     """Longest first: the :data:`LONGEST` tests, then every other ``slow`` test, then the rest,
     each group in its collected order (a stable sort). pytest-xdist's ``worksteal`` hands
-    each worker a contiguous share and lets an idle worker take half of another's queue, so a
-    run whose long tests come first ends on short ones (the run's wall time is then close to
-    its CPU time over the workers, not a long test's tail)."""
+    each worker a contiguous share and lets an idle worker take half of another's queue; long
+    tests first keeps the two minute-long ones off the end of a run. Not measured against the
+    collected order; the other slow tests are not sorted by length (a run can still end on
+    the notebooks)."""
 
     def rank(item) -> int:
         if item.nodeid.startswith(LONGEST):

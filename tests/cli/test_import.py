@@ -62,15 +62,11 @@ def test_matrix(tmp_path, capsys):
       "--motion", "spiral"], "invalid choice: 'spiral'"),
     (["positions", "--robot-positions", "{d}", "--target-positions", "{d}/bad.csv", "--trajectories", "9"], "directory"),
 ])
-def test_bad_input_is_one_line_exit_2(tmp_path, argv, words, capsys):
+def test_bad_input_is_one_line_exit_2(tmp_path, argv, words, cli):
     np.save(tmp_path / "q.npy", np.ones((4, 2)))
     (tmp_path / "bad.csv").write_text("x,y\n1,2\n3,north\n")
     out = tmp_path / "o.json"
-    try:
-        code = main(["import", *[a.format(d=tmp_path) for a in argv], "-o", str(out)])
-    except SystemExit as exc:  # argparse's own usage errors
-        code = exc.code
-    err = capsys.readouterr().err
+    code, _, err = cli("import", *[a.format(d=tmp_path) for a in argv], "-o", str(out))
     assert code == 2 and words in err and err.count("\n") == 1, err
     assert not out.exists()
 
